@@ -34,6 +34,7 @@ pub mod flight;
 pub mod integrate;
 pub mod lagrange;
 pub mod noise;
+pub mod param;
 pub mod pattern;
 pub mod rhythm;
 pub mod roots;

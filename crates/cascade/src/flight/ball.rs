@@ -20,10 +20,11 @@
 
 use super::quadratic::{integrate_flight, integrate_state};
 use super::{
-    check, check_gravity, check_tau, Flight, FlightError, FlightModel, Launch, QuadraticDrag,
+    check_gravity, check_tau, Flight, FlightError, FlightModel, Launch, QuadraticDrag,
     QuadraticMethod, State,
 };
 use crate::integrate::{OdeSystem, Settings};
+use crate::param::Param;
 use crate::units::{AIR_DENSITY_20C_KG_M3, AIR_VISCOSITY_20C_PA_S};
 
 /// How the drag coefficient is found.
@@ -75,18 +76,8 @@ impl Air {
     /// Air of density ρ > 0 (kg/m³) and viscosity μ > 0 (Pa·s).
     pub fn new(density_kg_m3: f64, viscosity_pa_s: f64) -> Result<Self, FlightError> {
         Ok(Self {
-            density_kg_m3: check(
-                "air density (kg/m³)",
-                density_kg_m3,
-                density_kg_m3 > 0.0,
-                "> 0 and finite",
-            )?,
-            viscosity_pa_s: check(
-                "air viscosity (Pa·s)",
-                viscosity_pa_s,
-                viscosity_pa_s > 0.0,
-                "> 0 and finite",
-            )?,
+            density_kg_m3: Param::AirDensity.check(density_kg_m3)?,
+            viscosity_pa_s: Param::AirViscosity.check(viscosity_pa_s)?,
         })
     }
 }
@@ -132,15 +123,10 @@ impl Ball {
 
     /// A ball of mass > 0 (kg), radius > 0 (m) and drag coefficient.
     pub fn new(mass_kg: f64, radius_m: f64, drag: DragCoefficient) -> Result<Self, FlightError> {
-        check("ball mass (kg)", mass_kg, mass_kg > 0.0, "> 0 and finite")?;
-        check(
-            "ball radius (m)",
-            radius_m,
-            radius_m > 0.0,
-            "> 0 and finite",
-        )?;
+        Param::BallMass.check(mass_kg)?;
+        Param::BallRadius.check(radius_m)?;
         if let DragCoefficient::Constant(cd) = drag {
-            check("drag coefficient C_d", cd, cd >= 0.0, ">= 0 and finite")?;
+            Param::DragCoefficient.check(cd)?;
         }
         Ok(Self {
             mass_kg,

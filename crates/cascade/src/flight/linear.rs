@@ -29,7 +29,8 @@ use super::series::{
     e_offset, expm1_minus_x, lambert_w0_from_branch, log_ratios, omega_over_eps_small,
     OMEGA_SERIES_MAX,
 };
-use super::{check, check_gravity, check_tau, Flight, FlightError, FlightModel, Launch, State};
+use super::{check_gravity, check_tau, Flight, FlightError, FlightModel, Launch, State};
+use crate::param::Param;
 
 /// Projectile with linear drag rate λ (1/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,12 +44,7 @@ impl LinearDrag {
     pub fn new(gravity_m_s2: f64, rate_per_s: f64) -> Result<Self, FlightError> {
         Ok(Self {
             gravity_m_s2: check_gravity(gravity_m_s2)?,
-            rate_per_s: check(
-                "linear drag rate λ (1/s)",
-                rate_per_s,
-                rate_per_s >= 0.0,
-                ">= 0 and finite",
-            )?,
+            rate_per_s: Param::LinearDrag.check(rate_per_s)?,
         })
     }
 

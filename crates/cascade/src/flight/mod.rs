@@ -29,21 +29,15 @@ pub use quadratic::{QuadraticDrag, QuadraticMethod};
 pub(crate) use series::expm1_minus_x;
 
 use crate::integrate::IntegrateError;
+use crate::param::{Param, ParamError};
 use thiserror::Error;
 
 /// What went wrong building or flying a model. Every variant names the offending value.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum FlightError {
     /// A parameter is non-finite or outside its valid range.
-    #[error("{name} must be {range}, got {value}")]
-    InvalidParameter {
-        /// The parameter, with its unit.
-        name: &'static str,
-        /// The value given (in the unit of `name`).
-        value: f64,
-        /// The valid range, in words.
-        range: &'static str,
-    },
+    #[error("{0}")]
+    Param(#[from] ParamError),
     /// The numerical integration failed.
     #[error("integration failed: {0}")]
     Integration(#[from] IntegrateError),
@@ -55,21 +49,8 @@ pub enum FlightError {
     },
 }
 
-pub(crate) fn check(
-    name: &'static str,
-    value: f64,
-    ok: bool,
-    range: &'static str,
-) -> Result<f64, FlightError> {
-    if value.is_finite() && ok {
-        Ok(value)
-    } else {
-        Err(FlightError::InvalidParameter { name, value, range })
-    }
-}
-
 pub(crate) fn check_gravity(g: f64) -> Result<f64, FlightError> {
-    check("gravity (m/s²)", g, g > 0.0, "> 0 and finite")
+    Ok(Param::Gravity.check(g)?)
 }
 
 /// The launch: speed and angle above the horizontal.
@@ -85,18 +66,14 @@ pub struct Launch {
 impl Launch {
     /// A launch of `speed_m_s` > 0 at `angle_rad` ∈ (0, π/2].
     pub fn new(speed_m_s: f64, angle_rad: f64) -> Result<Self, FlightError> {
-        check(
-            "launch speed (m/s)",
-            speed_m_s,
-            speed_m_s > 0.0,
-            "> 0 and finite",
-        )?;
+        Param::LaunchSpeed.check(speed_m_s)?;
         if !(angle_rad.is_finite() && angle_rad > 0.0 && angle_rad <= std::f64::consts::FRAC_PI_2) {
-            return Err(FlightError::InvalidParameter {
-                name: "launch angle (°)",
+            return Err(ParamError {
+                parameter: Param::LaunchAngle,
                 value: angle_rad.to_degrees(),
-                range: "in (0°, 90°]",
-            });
+                range: Param::LaunchAngle.range(),
+            }
+            .into());
         }
         let (sin, cos) = angle_rad.sin_cos();
         let vx_m_s = if angle_rad == std::f64::consts::FRAC_PI_2 {
@@ -114,13 +91,7 @@ impl Launch {
 
     /// A launch with the angle in degrees, ∈ (0°, 90°].
     pub fn from_degrees(speed_m_s: f64, angle_deg: f64) -> Result<Self, FlightError> {
-        if !(angle_deg.is_finite() && angle_deg > 0.0 && angle_deg <= 90.0) {
-            return Err(FlightError::InvalidParameter {
-                name: "launch angle (°)",
-                value: angle_deg,
-                range: "in (0°, 90°]",
-            });
-        }
+        Param::LaunchAngle.check(angle_deg)?;
         // 90° maps to exactly π/2 so the vertical throw is recognised as such.
         let rad = if angle_deg == 90.0 {
             std::f64::consts::FRAC_PI_2
@@ -132,18 +103,8 @@ impl Launch {
 
     /// A launch from its velocity components (vx ≥ 0, vy > 0), m/s.
     pub fn from_components(vx_m_s: f64, vy_m_s: f64) -> Result<Self, FlightError> {
-        check(
-            "horizontal launch velocity (m/s)",
-            vx_m_s,
-            vx_m_s >= 0.0,
-            ">= 0 and finite",
-        )?;
-        check(
-            "vertical launch velocity (m/s)",
-            vy_m_s,
-            vy_m_s > 0.0,
-            "> 0 and finite",
-        )?;
+        Param::HorizontalVelocity.check(vx_m_s)?;
+        Param::VerticalVelocity.check(vy_m_s)?;
         Self::new(vx_m_s.hypot(vy_m_s), vy_m_s.atan2(vx_m_s))
     }
 
@@ -247,7 +208,7 @@ pub trait FlightModel: Send + Sync {
 }
 
 pub(crate) fn check_tau(tau_s: f64) -> Result<f64, FlightError> {
-    check("shifted time τ (s)", tau_s, tau_s >= 0.0, ">= 0 and finite")
+    Ok(Param::ShiftedTime.check(tau_s)?)
 }
 
 /// Any of the flight models, chosen at run time (for example from command-line flags).
@@ -301,12 +262,12 @@ mod tests {
         let e = Launch::from_degrees(6.0, 97.0).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "launch angle (°) must be in (0°, 90°], got 97"
+            "launch angle must be in (0, 90] degrees, got 97"
         );
         let e = Launch::from_degrees(-1.0, 50.0).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "launch speed (m/s) must be > 0 and finite, got -1"
+            "launch speed must be > 0 m/s and finite, got -1"
         );
         assert!(Launch::from_degrees(f64::NAN, 50.0).is_err());
         assert!(Launch::from_degrees(3.0, 0.0).is_err());

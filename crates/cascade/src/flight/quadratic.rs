@@ -19,9 +19,7 @@
 //! Valid for a smooth ball at Reynolds numbers where C_d is nearly constant
 //! (about 1e3 < Re < 2e5 for a sphere); see [`BallDrag`](super::BallDrag) for C_d(Re).
 
-use super::{
-    check, check_gravity, check_tau, Flight, FlightError, FlightModel, Hodograph, Launch, State,
-};
+use super::{check_gravity, check_tau, Flight, FlightError, FlightModel, Hodograph, Launch, State};
 use crate::integrate::{Direction, Dop853, Settings};
 
 /// How the quadratic-drag flight is computed.
@@ -156,12 +154,7 @@ impl QuadraticDrag {
     pub fn new(gravity_m_s2: f64, rate_per_m: f64) -> Result<Self, FlightError> {
         Ok(Self {
             gravity_m_s2: check_gravity(gravity_m_s2)?,
-            rate_per_m: check(
-                "quadratic drag rate b (1/m)",
-                rate_per_m,
-                rate_per_m >= 0.0,
-                ">= 0 and finite",
-            )?,
+            rate_per_m: crate::param::Param::QuadraticDrag.check(rate_per_m)?,
             method: QuadraticMethod::default(),
             settings: Settings::default(),
         })

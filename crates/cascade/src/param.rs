@@ -1,0 +1,351 @@
+//! Parameters and their valid ranges, written once.
+//!
+//! Every number a caller gives the library is checked against its [`Param`]'s range (or a
+//! range computed from other parameters, such as a dwell shorter than the period), and a
+//! value outside it becomes a [`ParamError`] that names the parameter, the value and the
+//! range. Every module's error type carries this one type, so a shell (the CLI, Python,
+//! the browser) can say which of *its* inputs was wrong by matching on
+//! [`ParamError::parameter`]: the CLI keeps one table from [`Param`] to its flag names and
+//! writes no range of its own.
+//!
+//! ```
+//! use cascade::param::{Param, ParamError};
+//! let e: ParamError = Param::LaunchSpeed.check(-1.0).unwrap_err();
+//! assert_eq!(e.parameter, Param::LaunchSpeed);
+//! assert_eq!(e.to_string(), "launch speed must be > 0 m/s and finite, got -1");
+//! // A shell names its own flag instead of the parameter:
+//! assert_eq!(e.message_for("--speed"), "--speed must be > 0 m/s and finite, got -1");
+//! assert_eq!(Param::LaunchSpeed.check(6.0), Ok(6.0));
+//! ```
+
+use serde::Serialize;
+use std::fmt;
+use thiserror::Error;
+
+/// A valid range of a parameter: an interval of the real line (or of the whole numbers),
+/// with open or closed ends, and a short note on why where the bound is not obvious.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Range {
+    /// The lower bound (`-inf` for none).
+    pub min: f64,
+    /// Whether the lower bound itself is allowed.
+    pub min_inclusive: bool,
+    /// The upper bound (`inf` for none; the value must still be finite).
+    pub max: f64,
+    /// Whether the upper bound itself is allowed.
+    pub max_inclusive: bool,
+    /// Whole numbers only.
+    pub whole: bool,
+    /// Why the range is what it is, where that is not obvious ("finite variance").
+    pub note: Option<&'static str>,
+}
+
+impl Range {
+    /// (min, inf): greater than `min`, and finite.
+    pub const fn above(min: f64) -> Self {
+        Self::new(min, false, f64::INFINITY, false)
+    }
+
+    /// [min, inf): at least `min`, and finite.
+    pub const fn at_least(min: f64) -> Self {
+        Self::new(min, true, f64::INFINITY, false)
+    }
+
+    /// An interval with the given ends.
+    pub const fn new(min: f64, min_inclusive: bool, max: f64, max_inclusive: bool) -> Self {
+        Self {
+            min,
+            min_inclusive,
+            max,
+            max_inclusive,
+            whole: false,
+            note: None,
+        }
+    }
+
+    /// The same range for whole numbers.
+    pub const fn whole(mut self) -> Self {
+        self.whole = true;
+        self
+    }
+
+    /// The same range with a note on why.
+    pub const fn because(mut self, note: &'static str) -> Self {
+        self.note = Some(note);
+        self
+    }
+
+    /// Whether `v` lies in the range (finite, within the bounds, whole if required).
+    pub fn contains(&self, v: f64) -> bool {
+        v.is_finite()
+            && (if self.min_inclusive {
+                v >= self.min
+            } else {
+                v > self.min
+            })
+            && (if self.max_inclusive {
+                v <= self.max
+            } else {
+                v < self.max
+            })
+            && (!self.whole || v.fract() == 0.0)
+    }
+
+    /// The range in words with `unit` after its numbers ("> 0 m/s and finite",
+    /// "in (0, 90] degrees", "a whole number >= 1").
+    pub fn describe(&self, unit: &str) -> String {
+        let unit = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        let note = self.note.map(|n| format!(" ({n})")).unwrap_or_default();
+        if self.max.is_infinite() && self.min.is_finite() {
+            let op = if self.min_inclusive { ">=" } else { ">" };
+            if self.whole {
+                format!("a whole number {op} {}{unit}{note}", self.min)
+            } else {
+                format!("{op} {}{unit}{note} and finite", self.min)
+            }
+        } else if self.min.is_infinite() && self.max.is_finite() {
+            let op = if self.max_inclusive { "<=" } else { "<" };
+            format!("{op} {}{unit}{note} and finite", self.max)
+        } else if self.min.is_infinite() {
+            format!("finite{unit}{note}")
+        } else {
+            format!(
+                "in {}{}, {}{}{unit}{note}",
+                if self.min_inclusive { '[' } else { '(' },
+                self.min,
+                self.max,
+                if self.max_inclusive { ']' } else { ')' },
+            )
+        }
+    }
+}
+
+macro_rules! params {
+    ($($(#[$doc:meta])* $v:ident => $name:literal, $unit:literal, $range:expr;)*) => {
+        /// A parameter the library checks: its name, its unit (as the caller gives it) and
+        /// its valid range are here and nowhere else.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+        #[serde(rename_all = "snake_case")]
+        #[non_exhaustive]
+        pub enum Param {
+            $($(#[$doc])* $v,)*
+        }
+
+        impl Param {
+            /// Every parameter, for tables that must cover them all.
+            pub const ALL: &'static [Param] = &[$(Param::$v,)*];
+
+            /// The parameter's name in words ("launch speed").
+            pub const fn name(self) -> &'static str {
+                match self { $(Param::$v => $name,)* }
+            }
+
+            /// The unit its values are given and reported in ("m/s"; "" for a pure number).
+            pub const fn unit(self) -> &'static str {
+                match self { $(Param::$v => $unit,)* }
+            }
+
+            /// Its valid range where it does not depend on other parameters.
+            pub const fn range(self) -> Range {
+                match self { $(Param::$v => $range,)* }
+            }
+        }
+    };
+}
+
+params! {
+    /// Gravitational acceleration g.
+    Gravity => "gravity", "m/s²", Range::above(0.0);
+    /// Launch speed u0.
+    LaunchSpeed => "launch speed", "m/s", Range::above(0.0);
+    /// Launch angle θ above the horizontal.
+    LaunchAngle => "launch angle", "degrees", Range::new(0.0, false, 90.0, true);
+    /// Horizontal launch velocity u0 cos θ.
+    HorizontalVelocity => "horizontal launch velocity", "m/s", Range::at_least(0.0);
+    /// Vertical launch velocity u0 sin θ.
+    VerticalVelocity => "vertical launch velocity", "m/s", Range::above(0.0);
+    /// Shifted time τ since release.
+    ShiftedTime => "shifted time τ", "s", Range::at_least(0.0);
+    /// Linear drag rate λ.
+    LinearDrag => "linear drag rate λ", "1/s", Range::at_least(0.0);
+    /// Quadratic drag rate b.
+    QuadraticDrag => "quadratic drag rate b", "1/m", Range::at_least(0.0);
+    /// A ball's constant drag coefficient C_d.
+    DragCoefficient => "drag coefficient C_d", "", Range::at_least(0.0);
+    /// A ball's mass.
+    BallMass => "ball mass", "kg", Range::above(0.0);
+    /// A ball's radius.
+    BallRadius => "ball radius", "m", Range::above(0.0);
+    /// Air density ρ.
+    AirDensity => "air density ρ", "kg/m³", Range::above(0.0);
+    /// Air dynamic viscosity μ.
+    AirViscosity => "air viscosity μ", "Pa·s", Range::above(0.0);
+    /// Number of balls n.
+    Balls => "number of balls", "", Range::at_least(1.0).whole();
+    /// Rhythm period T = n·beat.
+    Period => "period", "s", Range::above(0.0);
+    /// Beat Δt = T/n.
+    Beat => "beat", "s", Range::above(0.0);
+    /// Dwell D: the time a ball rests in a hand (its upper bound depends on the rhythm).
+    Dwell => "dwell", "s", Range::at_least(0.0);
+    /// Dwell ratio r = D/(D + V).
+    DwellRatio => "dwell ratio", "", Range::new(0.0, true, 1.0, false);
+    /// A target flight time.
+    FlightTime => "flight time", "s", Range::above(0.0);
+    /// The horizontal distance from the throw to the catch.
+    CatchDistance => "catch distance", "m", Range::at_least(0.0);
+    /// Distance between the hands' throw points.
+    HandSeparation => "hand separation", "m", Range::at_least(0.0);
+    /// How far outside its throw point a hand catches.
+    CatchOffset => "catch offset", "m", Range::at_least(0.0);
+    /// Motor noise: σ of the release time.
+    SigmaTime => "σ of the release time", "s", Range::at_least(0.0);
+    /// Motor noise: σ of the launch speed.
+    SigmaSpeed => "σ of the launch speed", "m/s", Range::at_least(0.0);
+    /// Motor noise: σ of the launch angle.
+    SigmaAngle => "σ of the launch angle", "degrees", Range::new(0.0, true, 360.0, true);
+    /// Correlation ρ of speed and angle errors.
+    SpeedAngleCorrelation => "speed-angle correlation", "", Range::new(-1.0, false, 1.0, false);
+    /// Degrees of freedom ν of Student-t errors.
+    StudentTNu => "Student-t degrees of freedom ν", "", Range::above(2.0).because("finite variance");
+    /// Corrected fraction c of the last catch timing error.
+    TimingCorrection => "timing correction", "", Range::new(0.0, true, 2.0, false);
+    /// Radius around the planned catch point that a hand can reach.
+    ReachRadius => "reach radius", "m", Range::above(0.0);
+    /// Least fraction of its nominal vacant time and dwell a hand needs.
+    MinPhaseFraction => "minimal phase fraction", "", Range::new(0.0, true, 1.0, false);
+    /// Monte Carlo trials K.
+    Trials => "number of trials", "", Range::at_least(1.0).whole();
+    /// Throws per Monte Carlo trial N.
+    Throws => "throws per trial", "", Range::new(1.0, true, 1e8, true).whole();
+    /// Worker threads.
+    Threads => "number of threads", "", Range::new(1.0, true, 4096.0, true).whole();
+    /// Relative tolerance of a numerical method.
+    RelativeTolerance => "relative tolerance", "", Range::new(1e-15, true, 1e-2, true);
+    /// Absolute tolerance of a numerical method.
+    AbsoluteTolerance => "absolute tolerance", "", Range::at_least(0.0);
+    /// Largest step of an integrator.
+    MaxStep => "largest step", "s", Range::new(0.0, false, f64::INFINITY, true);
+    /// Integration end time.
+    EndTime => "end time", "s", Range::above(0.0);
+    /// Sample spacing of a trajectory or schedule.
+    SampleStep => "sample step", "s", Range::above(0.0);
+    /// Number of rhythm cycles to sample.
+    Cycles => "cycles", "", Range::new(0.0, false, 1e6, true);
+    /// Number of hand periods to simulate.
+    Periods => "periods", "", Range::new(0.0, false, 1e5, true);
+}
+
+impl Param {
+    /// `v` if it lies in this parameter's range, else the error naming it.
+    pub fn check(self, v: f64) -> Result<f64, ParamError> {
+        self.check_in(v, self.range())
+    }
+
+    /// `v` if it lies in `range` (a range computed from other parameters), else the error.
+    pub fn check_in(self, v: f64, range: Range) -> Result<f64, ParamError> {
+        if range.contains(v) {
+            Ok(v)
+        } else {
+            Err(ParamError {
+                parameter: self,
+                value: v,
+                range,
+            })
+        }
+    }
+}
+
+impl fmt::Display for Param {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A value outside its parameter's valid range.
+#[derive(Clone, Copy, Debug, PartialEq, Error, Serialize)]
+#[error("{}", self.message_for(self.parameter.name()))]
+pub struct ParamError {
+    /// Which parameter.
+    pub parameter: Param,
+    /// The value given, in the parameter's unit.
+    pub value: f64,
+    /// The range it had to lie in.
+    pub range: Range,
+}
+
+impl ParamError {
+    /// The message with `name` (a flag, a column, a keyword argument) standing for the
+    /// parameter: "`name` must be `range`, got `value`".
+    pub fn message_for(&self, name: &str) -> String {
+        format!(
+            "{name} must be {}, got {}",
+            self.range.describe(self.parameter.unit()),
+            self.value
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The words of every kind of range, as the command line has always printed them.
+    #[test]
+    fn ranges_in_words() {
+        let cases = [
+            (Param::Gravity.range(), "m/s²", "> 0 m/s² and finite"),
+            (Param::QuadraticDrag.range(), "1/m", ">= 0 1/m and finite"),
+            (Param::DragCoefficient.range(), "", ">= 0 and finite"),
+            (Param::LaunchAngle.range(), "degrees", "in (0, 90] degrees"),
+            (Param::Balls.range(), "", "a whole number >= 1"),
+            (Param::Threads.range(), "", "in [1, 4096]"),
+            (Param::SpeedAngleCorrelation.range(), "", "in (-1, 1)"),
+            (
+                Param::StudentTNu.range(),
+                "",
+                "> 2 (finite variance) and finite",
+            ),
+            (
+                Range::new(0.0, true, 0.6, false).because("shorter than the period"),
+                "s",
+                "in [0, 0.6) s (shorter than the period)",
+            ),
+        ];
+        for (r, unit, words) in cases {
+            assert_eq!(r.describe(unit), words);
+        }
+    }
+
+    /// Membership: open and closed ends, non-finite values, whole numbers.
+    #[test]
+    fn contains_respects_ends_and_finiteness() {
+        let a = Param::LaunchAngle.range();
+        assert!(!a.contains(0.0) && a.contains(90.0) && !a.contains(90.000001));
+        assert!(!Param::LaunchSpeed.range().contains(f64::INFINITY));
+        assert!(!Param::LaunchSpeed.range().contains(f64::NAN));
+        assert!(!Param::Balls.range().contains(2.5) && Param::Balls.range().contains(3.0));
+        assert_eq!(
+            Param::Dwell.check(-0.1).unwrap_err().to_string(),
+            "dwell must be >= 0 s and finite, got -0.1"
+        );
+    }
+
+    /// Every parameter has a name, and its range admits some value (no empty ranges).
+    #[test]
+    fn every_parameter_is_named_and_satisfiable() {
+        for p in Param::ALL {
+            assert!(!p.name().is_empty());
+            let r = p.range();
+            let probe = if r.min.is_finite() { r.min + 1e-3 } else { 0.0 };
+            assert!(
+                r.contains(probe) || r.contains(r.min) || r.contains(r.max),
+                "{p:?}"
+            );
+        }
+    }
+}
