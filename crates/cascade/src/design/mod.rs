@@ -6,16 +6,16 @@
 //! - **time and distance**: the launch (u0*, θ*) whose flight time is T* *and* whose
 //!   landing point is R* away (the catch distance).
 //!
-//! Closed forms where they exist. Ideal: v0y = gT/2, v0x = R/T. Linear drag (from
-//! (1 + ε)(1 - e^{-s}) = s with s = λT): v0y = g(c - 1)/λ with
-//! c - 1 = (e^{-s} - 1 + s)/(1 - e^{-s}), and v0x = λR/(1 - e^{-s}) (both evaluated
-//! without cancellation, so λ → 0 gives the ideal launch). Quadratic drag and a physical
-//! ball: the time problem by Brent's method on T_f(u0) (increasing in u0), the pair by
+//! Any [`FlightModel`] works: where the model has closed forms
+//! ([`FlightModel::vertical_speed_for_flight_time`],
+//! [`FlightModel::horizontal_speed_for_range`]; ideal: v0y = gT/2, v0x = R/T; linear
+//! drag: see [`LinearDrag`](crate::flight::LinearDrag)) they are used. Otherwise (quadratic drag, a physical
+//! ball, any new model): the time problem by Brent's method on T_f(u0) (increasing in u0), the pair by
 //! Newton's method in the velocity components (v0x, v0y) with a central-difference
 //! Jacobian, started from the ideal launch. Both stop at 1e-12 relative and report the
 //! residual of the re-flown targets and the number of iterations.
 
-use crate::flight::{FlightError, FlightModel, Launch, Model};
+use crate::flight::{FlightError, FlightModel, Launch};
 use crate::roots::brent;
 use thiserror::Error;
 
@@ -82,54 +82,20 @@ fn check_angle(a: f64) -> Result<f64, DesignError> {
     }
 }
 
-/// The vertical launch velocity giving flight time T in the model's closed form, if it
-/// has one (ideal, linear drag).
-fn closed_vy(model: &Model, t: f64) -> Option<f64> {
-    match model {
-        Model::Ideal(m) => Some(0.5 * m.gravity_m_s2() * t),
-        Model::Linear(m) => {
-            let (g, lam) = (m.gravity_m_s2(), m.rate_per_s());
-            if lam == 0.0 {
-                return Some(0.5 * g * t);
-            }
-            let s = lam * t;
-            let one_m = -(-s).exp_m1();
-            // g (c - 1)/λ = g (e^{-s} - 1 + s) / (λ (1 - e^{-s}))
-            Some(g * crate::flight::expm1_minus_x(-s) / (lam * one_m))
-        }
-        _ => None,
-    }
-}
-
-/// The horizontal launch velocity giving range R in flight time T, closed form.
-fn closed_vx(model: &Model, t: f64, r: f64) -> Option<f64> {
-    match model {
-        Model::Ideal(_) => Some(r / t),
-        Model::Linear(m) => {
-            let lam = m.rate_per_s();
-            if lam == 0.0 {
-                return Some(r / t);
-            }
-            Some(r * lam / (-(-lam * t).exp_m1()))
-        }
-        _ => None,
-    }
-}
-
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
 }
 
 /// The speed u0* that gives flight time `target_s` at launch angle `angle_rad`.
-pub fn speed_for_flight_time(
-    model: &Model,
+pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
+    model: &M,
     angle_rad: f64,
     target_s: f64,
 ) -> Result<Design, DesignError> {
     let t = check_time(target_s)?;
     let th = check_angle(angle_rad)?;
     let sin = th.sin();
-    if let Some(vy) = closed_vy(model, t) {
+    if let Some(vy) = model.vertical_speed_for_flight_time(t) {
         let launch = Launch::new(vy / sin, th)?;
         let flight = model.flight(&launch)?;
         return Ok(Design {
@@ -193,8 +159,8 @@ pub fn speed_for_flight_time(
 }
 
 /// The launch (u0*, θ*) whose flight takes `target_s` and lands `distance_m` ≥ 0 away.
-pub fn launch_for_time_and_distance(
-    model: &Model,
+pub fn launch_for_time_and_distance<M: FlightModel + ?Sized>(
+    model: &M,
     target_s: f64,
     distance_m: f64,
 ) -> Result<Design, DesignError> {
@@ -210,7 +176,10 @@ pub fn launch_for_time_and_distance(
         return speed_for_flight_time(model, std::f64::consts::FRAC_PI_2, t);
     }
     let what = || format!("a flight time of {t} s with a catch {distance_m} m away");
-    if let (Some(vy), Some(vx)) = (closed_vy(model, t), closed_vx(model, t, distance_m)) {
+    if let (Some(vy), Some(vx)) = (
+        model.vertical_speed_for_flight_time(t),
+        model.horizontal_speed_for_range(t, distance_m),
+    ) {
         let launch = Launch::from_components(vx, vy)?;
         let flight = model.flight(&launch)?;
         return Ok(Design {

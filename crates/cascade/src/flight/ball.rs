@@ -237,6 +237,7 @@ impl BallDrag {
             DragCoefficient::Constant(_) => {
                 QuadraticDrag::new(self.gravity_m_s2, self.ball.drag_rate_per_m(&self.air, 1.0))
                     .ok()
+                    .map(|q| q.with_method(self.method))
             }
             DragCoefficient::Morrison2013 => None,
         }
@@ -261,6 +262,10 @@ impl FlightModel for BallDrag {
 
     fn gravity_m_s2(&self) -> f64 {
         self.gravity_m_s2
+    }
+
+    fn ball_radius_m(&self) -> Option<f64> {
+        Some(self.ball.radius_m)
     }
 
     fn state(&self, launch: &Launch, tau_s: f64) -> Result<State, FlightError> {

@@ -59,4 +59,14 @@ impl FlightModel for Ideal {
             landing_angle_rad: launch.angle_rad(),
         })
     }
+
+    /// v0y = g T / 2 (eq. 6 solved for the launch).
+    fn vertical_speed_for_flight_time(&self, flight_time_s: f64) -> Option<f64> {
+        Some(0.5 * self.gravity_m_s2 * flight_time_s)
+    }
+
+    /// v0x = R / T.
+    fn horizontal_speed_for_range(&self, flight_time_s: f64, range_m: f64) -> Option<f64> {
+        Some(range_m / flight_time_s)
+    }
 }

@@ -121,4 +121,26 @@ impl FlightModel for LinearDrag {
             landing_angle_rad: vy_land.atan2(vx_land),
         })
     }
+
+    /// From (1 + ε)(1 - e^{-s}) = s with s = λT: v0y = g(c - 1)/λ with
+    /// c - 1 = (e^{-s} - 1 + s)/(1 - e^{-s}), evaluated without cancellation, so λ → 0
+    /// gives the ideal gT/2.
+    fn vertical_speed_for_flight_time(&self, flight_time_s: f64) -> Option<f64> {
+        let (g, lam) = (self.gravity_m_s2, self.rate_per_s);
+        if lam == 0.0 {
+            return Some(0.5 * g * flight_time_s);
+        }
+        let s = lam * flight_time_s;
+        let one_m = -(-s).exp_m1();
+        Some(g * expm1_minus_x(-s) / (lam * one_m))
+    }
+
+    /// v0x = λR / (1 - e^{-λT}) (eq. 31 at landing), R/T as λ → 0.
+    fn horizontal_speed_for_range(&self, flight_time_s: f64, range_m: f64) -> Option<f64> {
+        let lam = self.rate_per_s;
+        if lam == 0.0 {
+            return Some(range_m / flight_time_s);
+        }
+        Some(range_m * lam / (-(-lam * flight_time_s).exp_m1()))
+    }
 }

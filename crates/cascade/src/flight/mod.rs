@@ -26,7 +26,6 @@ pub use hodograph::Hodograph;
 pub use ideal::Ideal;
 pub use linear::LinearDrag;
 pub use quadratic::{QuadraticDrag, QuadraticMethod};
-pub(crate) use series::expm1_minus_x;
 
 use crate::integrate::IntegrateError;
 use crate::param::{Param, ParamError};
@@ -205,6 +204,28 @@ pub trait FlightModel: Send + Sync {
             *o = self.flight(l);
         }
     }
+
+    /// The vertical launch velocity v0y (m/s) whose flight lasts `flight_time_s`, in
+    /// closed form, if the model has one (it does not depend on v0x when drag acts on
+    /// each component separately: ideal and linear drag). `None` (the default) lets
+    /// callers such as [`design`](crate::design) solve numerically instead.
+    fn vertical_speed_for_flight_time(&self, flight_time_s: f64) -> Option<f64> {
+        let _ = flight_time_s;
+        None
+    }
+
+    /// The horizontal launch velocity v0x (m/s) that covers `range_m` in
+    /// `flight_time_s`, in closed form, if the model has one; `None` by default.
+    fn horizontal_speed_for_range(&self, flight_time_s: f64, range_m: f64) -> Option<f64> {
+        let _ = (flight_time_s, range_m);
+        None
+    }
+
+    /// The radius of the ball the model flies, m, where the model knows its ball (for
+    /// collision checks); `None` by default.
+    fn ball_radius_m(&self) -> Option<f64> {
+        None
+    }
 }
 
 pub(crate) fn check_tau(tau_s: f64) -> Result<f64, FlightError> {
@@ -250,6 +271,16 @@ impl FlightModel for Model {
     }
     fn flights(&self, launches: &[Launch], out: &mut [Result<Flight, FlightError>]) {
         self.inner().flights(launches, out)
+    }
+    fn vertical_speed_for_flight_time(&self, flight_time_s: f64) -> Option<f64> {
+        self.inner().vertical_speed_for_flight_time(flight_time_s)
+    }
+    fn horizontal_speed_for_range(&self, flight_time_s: f64, range_m: f64) -> Option<f64> {
+        self.inner()
+            .horizontal_speed_for_range(flight_time_s, range_m)
+    }
+    fn ball_radius_m(&self) -> Option<f64> {
+        self.inner().ball_radius_m()
     }
 }
 

@@ -20,7 +20,7 @@
 //! interval (T_f grows with θ); the region is sampled over the exact speed interval.
 
 use crate::design::speed_for_flight_time;
-use crate::flight::{FlightModel, Launch, Model};
+use crate::flight::{FlightModel, Launch};
 use crate::rhythm::{Rhythm, RhythmError};
 use crate::roots::brent;
 use serde::Serialize;
@@ -152,7 +152,7 @@ pub struct Stability {
 /// A juggler's hands are about 0.2-0.6 m apart: a range beyond this is implausible.
 pub const PLAUSIBLE_RANGE_M: f64 = 1.0;
 
-fn flight_time(model: &Model, u: f64, th: f64) -> f64 {
+fn flight_time<M: FlightModel + ?Sized>(model: &M, u: f64, th: f64) -> f64 {
     match Launch::new(u, th).and_then(|l| model.flight(&l)) {
         Ok(f) => f.flight_time_s,
         Err(_) => f64::NAN,
@@ -160,7 +160,13 @@ fn flight_time(model: &Model, u: f64, th: f64) -> f64 {
 }
 
 /// The speed change (signed) that brings T_f to `target`, or None.
-fn speed_change(model: &Model, u0: f64, th: f64, tf0: f64, target: f64) -> Option<f64> {
+fn speed_change<M: FlightModel + ?Sized>(
+    model: &M,
+    u0: f64,
+    th: f64,
+    tf0: f64,
+    target: f64,
+) -> Option<f64> {
     let f = |u: f64| flight_time(model, u, th) - target;
     if target <= 0.0 {
         return None;
@@ -182,7 +188,7 @@ fn speed_change(model: &Model, u0: f64, th: f64, tf0: f64, target: f64) -> Optio
 }
 
 /// The angle (rad, in (0, π/2]) at speed u where T_f = target, or None.
-fn angle_for(model: &Model, u: f64, target: f64) -> Option<f64> {
+fn angle_for<M: FlightModel + ?Sized>(model: &M, u: f64, target: f64) -> Option<f64> {
     let f = |th: f64| flight_time(model, u, th) - target;
     let lo = 1e-9;
     let (flo, fhi) = (f(lo), f(FRAC_PI_2));
@@ -193,7 +199,11 @@ fn angle_for(model: &Model, u: f64, target: f64) -> Option<f64> {
 }
 
 /// Analyzes the cascade of `rhythm` thrown with `launch` under `model`.
-pub fn analyze(model: &Model, rhythm: &Rhythm, launch: &Launch) -> Result<Stability, RhythmError> {
+pub fn analyze<M: FlightModel + ?Sized>(
+    model: &M,
+    rhythm: &Rhythm,
+    launch: &Launch,
+) -> Result<Stability, RhythmError> {
     let g = model.gravity_m_s2();
     let (u0, th) = (launch.speed_m_s(), launch.angle_rad());
     let f = model.flight(launch)?;
