@@ -5,6 +5,7 @@
 //! stderr and exits with code 2 (clap's own usage errors also exit 2).
 
 mod design;
+mod flags;
 mod flights;
 mod lagrange;
 mod model_flags;
@@ -67,9 +68,11 @@ impl std::fmt::Display for UserError {
     }
 }
 
-impl<E: std::error::Error> From<E> for UserError {
+impl<E: std::error::Error + 'static> From<E> for UserError {
+    /// A library error; a parameter out of range is reported under its flag's name
+    /// ([`flags::FLAGS`]).
     fn from(e: E) -> Self {
-        UserError(e.to_string())
+        flags::user_error(&e, &[])
     }
 }
 

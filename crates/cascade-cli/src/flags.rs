@@ -1,0 +1,109 @@
+//! The one table from library parameters to the command line's flags.
+//!
+//! The library checks every value against its [`Param`]'s range and says what was wrong
+//! in a [`ParamError`]; here it is only renamed: "--speed must be > 0 m/s and finite,
+//! got -1". No range is written in the CLI.
+
+use crate::UserError;
+use cascade::param::{Param, ParamError};
+use std::error::Error;
+
+/// The flag that sets each parameter, where one does.
+pub const FLAGS: &[(Param, &str)] = &[
+    (Param::Gravity, "--gravity"),
+    (Param::LaunchSpeed, "--speed"),
+    (Param::LaunchAngle, "--angle"),
+    (Param::LinearDrag, "--linear-drag"),
+    (Param::QuadraticDrag, "--quadratic-drag"),
+    (Param::DragCoefficient, "--drag-coefficient"),
+    (Param::Balls, "--balls"),
+    (Param::Period, "--period"),
+    (Param::Beat, "--beat"),
+    (Param::Dwell, "--dwell"),
+    (Param::DwellRatio, "--dwell-ratio"),
+    (Param::FlightTime, "--flight-time"),
+    (Param::CatchDistance, "--catch-distance"),
+    (Param::HandSeparation, "--hand-separation"),
+    (Param::CatchOffset, "--catch-offset"),
+    (Param::BallRadius, "--ball-radius"),
+    (Param::SigmaTime, "--sigma-time"),
+    (Param::SigmaSpeed, "--sigma-speed"),
+    (Param::SigmaAngle, "--sigma-angle"),
+    (Param::SpeedAngleCorrelation, "--speed-angle-correlation"),
+    (Param::StudentTNu, "--nu"),
+    (Param::TimingCorrection, "--timing-correction"),
+    (Param::ReachRadius, "--reach-radius"),
+    (Param::MinPhaseFraction, "--min-phase-fraction"),
+    (Param::Trials, "--trials"),
+    (Param::Throws, "--throws"),
+    (Param::Threads, "--threads"),
+    (Param::RelativeTolerance, "--rtol"),
+    (Param::AbsoluteTolerance, "--atol"),
+    (Param::MaxStep, "--max-step"),
+    (Param::EndTime, "--t-end"),
+    (Param::SampleStep, "--step"),
+    (Param::Cycles, "--cycles"),
+    (Param::Periods, "--periods"),
+];
+
+/// The flag of `p`: from `overrides` (a command whose flag for it differs), else the
+/// table; None where no flag sets it (the library's own words are used then).
+pub fn flag_of(p: Param, overrides: &[(Param, &'static str)]) -> Option<&'static str> {
+    overrides
+        .iter()
+        .chain(FLAGS)
+        .find(|(q, _)| *q == p)
+        .map(|(_, f)| *f)
+}
+
+/// The message for a library error. Where the error *is* a parameter out of range (the
+/// error itself, or wrappers that add no words of their own around one), the flag's name
+/// stands for the parameter; otherwise the library's message as it is.
+pub fn user_error(e: &(dyn Error + 'static), overrides: &[(Param, &'static str)]) -> UserError {
+    let text = e.to_string();
+    let mut cur = e;
+    loop {
+        if let Some(p) = cur.downcast_ref::<ParamError>() {
+            if let Some(flag) = flag_of(p.parameter, overrides) {
+                return UserError(p.message_for(flag));
+            }
+            break;
+        }
+        match cur.source() {
+            Some(s) if s.to_string() == text => cur = s,
+            _ => break,
+        }
+    }
+    UserError(text)
+}
+
+/// A parameter error as the user sees it, with per-command flag names.
+#[allow(dead_code)] // for commands whose flag differs from the table (pattern: --sample-step)
+pub fn named(e: impl Error + 'static, overrides: &[(Param, &'static str)]) -> UserError {
+    user_error(&e, overrides)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every flag is named once, and every parameter at most once (one table).
+    #[test]
+    fn table_has_no_duplicates() {
+        for (i, (p, f)) in FLAGS.iter().enumerate() {
+            for (q, g) in &FLAGS[i + 1..] {
+                assert!(p != q && f != g, "{p:?} {f}");
+            }
+        }
+    }
+
+    /// A wrapped parameter error is reported under its flag.
+    #[test]
+    fn wrapped_parameter_error_names_the_flag() {
+        let e = cascade::flight::Launch::from_degrees(-1.0, 50.0).unwrap_err();
+        assert_eq!(
+            UserError::from(e).0,
+            "--speed must be > 0 m/s and finite, got -1"
+        );
+    }
+}
