@@ -1,5 +1,5 @@
 //! Every flight model against the high-precision reference flights of
-//! `shared/reference/flights.csv` (mpmath at 40 digits, two independent methods).
+//! `tests/data/flights.csv` (mpmath at 40 digits, two independent methods).
 //!
 //! Tolerances (relative, every row, every column): ideal and linear 1e-13 (closed
 //! forms: a few ulps per operation over ~20 operations); quadratic 1e-10 at the default

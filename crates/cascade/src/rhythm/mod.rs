@@ -1,7 +1,7 @@
 //! The rhythm of an n-ball cascade: when each throw is released, from which hand, and
 //! where every ball in flight is (paper §2.3, eqs. 13, 35, 52-57).
 //!
-//! Conventions (`shared/MODEL.md`): the *beat* Δt is the time between two successive
+//! Conventions (`docs/model.md`): the *beat* Δt is the time between two successive
 //! throws (any hand); the *period* T = n·Δt is one rhythm cycle, in which every ball is
 //! thrown once; the *dwell* D is the time a ball spends in a hand. Throw j = k·n + m
 //! (cycle k, slot m = 0..n-1) is released at

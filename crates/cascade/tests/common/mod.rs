@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-/// One row of `shared/reference/flights.csv` (40-digit mpmath, two methods agreeing to
+/// One row of `tests/data/flights.csv` (40-digit mpmath, two methods agreeing to
 /// 1e-35; printed to 20 significant digits).
 #[derive(Clone, Debug)]
 pub struct RefRow {
@@ -28,9 +28,8 @@ pub struct RefRow {
 }
 
 pub fn reference_path() -> PathBuf {
-    // crates/cascade -> the checkout -> its parent holds shared/
-    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    here.join("../../../shared/reference/flights.csv")
+    // kept in the repository with the script that made it (tests/data/README.md)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/flights.csv")
 }
 
 pub fn reference_rows() -> Vec<RefRow> {
