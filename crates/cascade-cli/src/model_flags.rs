@@ -5,8 +5,8 @@
 
 use crate::UserError;
 use cascade::flight::{
-    Air, Ball, BallDrag, DragCoefficient, FlightModel, Hodograph, Ideal, LinearDrag, Model,
-    QuadraticDrag, QuadraticMethod,
+    Air, Ball, BallDrag, DragCoefficient, Hodograph, Ideal, LinearDrag, Model, QuadraticDrag,
+    QuadraticMethod,
 };
 use cascade::integrate::Settings;
 use cascade::units::STANDARD_GRAVITY_M_S2;
@@ -64,6 +64,7 @@ pub struct ModelFlags {
 }
 
 /// Checks a finite value against a condition, naming the flag in the error.
+#[allow(dead_code)] // until every command passes its raw values to the library
 pub fn check_flag(flag: &str, value: f64, ok: bool, range: &str) -> Result<f64, UserError> {
     if value.is_finite() && ok {
         Ok(value)
@@ -73,24 +74,18 @@ pub fn check_flag(flag: &str, value: f64, ok: bool, range: &str) -> Result<f64, 
 }
 
 impl ModelFlags {
-    /// The validated model.
+    /// The model the flags describe; the library checks every value (its errors name the
+    /// flags through [`crate::flags`]).
     pub fn model(&self) -> Result<Model, UserError> {
-        let g = check_flag(
-            "--gravity",
-            self.gravity,
-            self.gravity > 0.0,
-            "> 0 m/s² and finite",
-        )?;
+        let g = self.gravity;
         let method = match self.method {
             Method::Hodograph => QuadraticMethod::Hodograph(Hodograph::default()),
             Method::Integrator => QuadraticMethod::Integrator(Settings::default()),
         };
         if let Some(l) = self.linear_drag {
-            let l = check_flag("--linear-drag", l, l >= 0.0, ">= 0 1/s and finite")?;
             return Ok(Model::Linear(LinearDrag::new(g, l)?));
         }
         if let Some(b) = self.quadratic_drag {
-            let b = check_flag("--quadratic-drag", b, b >= 0.0, ">= 0 1/m and finite")?;
             return Ok(Model::Quadratic(
                 QuadraticDrag::new(g, b)?.with_method(method),
             ));
@@ -103,17 +98,11 @@ impl ModelFlags {
                 ball = ball.with_drag(if cd == "morrison" {
                     DragCoefficient::Morrison2013
                 } else {
-                    let v: f64 = cd.parse().map_err(|_| {
+                    DragCoefficient::Constant(cd.parse().map_err(|_| {
                         UserError(format!(
                             "--drag-coefficient must be a number >= 0 or \"morrison\", got {cd}"
                         ))
-                    })?;
-                    DragCoefficient::Constant(check_flag(
-                        "--drag-coefficient",
-                        v,
-                        v >= 0.0,
-                        ">= 0 and finite",
-                    )?)
+                    })?)
                 });
             }
             return Ok(Model::Ball(
@@ -123,41 +112,14 @@ impl ModelFlags {
         Ok(Model::Ideal(Ideal::new(g)?))
     }
 
-    /// The model's parameters as JSON members (added to an output object).
+    /// The model's parameters as JSON members (added to an output object): the
+    /// library's summary, with the ball's preset name as given.
     pub fn describe(&self, model: &Model, speed_m_s: f64, out: &mut Map<String, Value>) {
-        out.insert("model".into(), json!(model.name()));
-        out.insert("gravity_m_s2".into(), json!(model.gravity_m_s2()));
-        if let Some(l) = self.linear_drag {
-            out.insert("linear_drag_per_s".into(), json!(l));
+        if let Value::Object(m) = json!(model.summary(speed_m_s)) {
+            out.extend(m);
         }
-        if let Some(b) = self.quadratic_drag {
-            out.insert("quadratic_drag_per_m".into(), json!(b));
-        }
-        if let Some(name) = &self.ball {
-            if let Model::Ball(bd) = model {
-                let ball = bd.ball();
-                out.insert("ball".into(), json!(name));
-                out.insert("ball_mass_kg".into(), json!(ball.mass_kg));
-                out.insert("ball_radius_m".into(), json!(ball.radius_m));
-                out.insert("air_density_kg_m3".into(), json!(bd.air().density_kg_m3));
-                out.insert("air_viscosity_pa_s".into(), json!(bd.air().viscosity_pa_s));
-                let re = bd.reynolds(speed_m_s);
-                out.insert("reynolds_at_launch".into(), json!(re));
-                out.insert("drag_coefficient_at_launch".into(), json!(ball.drag.at(re)));
-                out.insert(
-                    "drag_rate_per_m".into(),
-                    json!(bd.drag_rate_per_m(speed_m_s)),
-                );
-            }
-        }
-        if model.name() == "quadratic" || model.name() == "reynolds" {
-            out.insert(
-                "method".into(),
-                json!(match (model.name(), self.method) {
-                    ("reynolds", _) | (_, Method::Integrator) => "integrator",
-                    _ => "hodograph",
-                }),
-            );
+        if let (Some(name), Model::Ball(_)) = (&self.ball, model) {
+            out.insert("ball".into(), json!(name));
         }
     }
 }

@@ -1,7 +1,7 @@
 //! The rhythm flags: `--balls`, `--period` or `--beat`, `--dwell`.
 
-use crate::model_flags::check_flag;
 use crate::UserError;
+use cascade::param::Param;
 use cascade::rhythm::Rhythm;
 use clap::Args;
 
@@ -38,27 +38,13 @@ pub struct RhythmFlags {
 }
 
 impl RhythmFlags {
-    /// The validated rhythm.
+    /// The rhythm (the library checks it; its errors name the flags).
     pub fn rhythm(&self) -> Result<Rhythm, UserError> {
-        if self.balls < 1 || self.balls > u32::MAX as i64 {
-            return Err(UserError(format!(
-                "--balls must be a whole number >= 1, got {}",
-                self.balls
-            )));
-        }
-        let n = self.balls as u32;
-        let beat = match (self.period, self.beat) {
-            (Some(p), _) => check_flag("--period", p, p > 0.0, "> 0 s and finite")? / n as f64,
-            (None, Some(b)) => check_flag("--beat", b, b > 0.0, "> 0 s and finite")?,
+        let n = Param::Balls.check_count(self.balls)?;
+        Ok(match (self.period, self.beat) {
+            (Some(p), _) => Rhythm::from_period(n, p, self.dwell)?,
+            (None, Some(b)) => Rhythm::from_beat(n, b, self.dwell)?,
             (None, None) => return Err(UserError("give --period or --beat".into())),
-        };
-        let period = beat * n as f64;
-        let d = self.dwell;
-        if !(d.is_finite() && d >= 0.0 && d < period) {
-            return Err(UserError(format!(
-                "--dwell must be in [0, {period}) s (shorter than the period, so that the ball flies), got {d}"
-            )));
-        }
-        Ok(Rhythm::from_beat(n, beat, d)?)
+        })
     }
 }

@@ -1,10 +1,10 @@
 //! `cascade throw`: one flight, as text or JSON.
 
-use crate::model_flags::{check_flag, ModelFlags};
+use crate::model_flags::ModelFlags;
 use crate::outln;
 use crate::output::sig;
 use crate::UserError;
-use cascade::flight::{FlightModel, Launch};
+use cascade::flight::{throw, FlightModel, Launch};
 use clap::Args;
 use serde_json::{json, Map, Value};
 
@@ -40,35 +40,20 @@ pub struct LaunchFlags {
 }
 
 impl LaunchFlags {
-    /// The validated launch, naming the flags.
+    /// The launch (the library checks it; its errors name --speed and --angle).
     pub fn launch(&self) -> Result<Launch, UserError> {
-        let (speed, angle_deg) = (self.speed, self.angle);
-        check_flag("--speed", speed, speed > 0.0, "> 0 m/s and finite")?;
-        check_flag(
-            "--angle",
-            angle_deg,
-            angle_deg > 0.0 && angle_deg <= 90.0,
-            "in (0, 90] degrees",
-        )?;
-        Ok(Launch::from_degrees(speed, angle_deg)?)
+        Ok(Launch::from_degrees(self.speed, self.angle)?)
     }
 }
 
 pub fn run(a: ThrowArgs) -> Result<(), UserError> {
-    let launch = a.launch.launch()?;
-    let (speed, angle) = (a.launch.speed, a.launch.angle);
     let model = a.model.model()?;
-    let f = model.flight(&launch)?;
+    let r = throw(&model, a.launch.speed, a.launch.angle)?;
     let mut obj = Map::new();
-    a.model.describe(&model, speed, &mut obj);
-    obj.insert("speed_m_s".into(), json!(speed));
-    obj.insert("angle_deg".into(), json!(angle));
-    obj.insert("flight_time_s".into(), json!(f.flight_time_s));
-    obj.insert("apex_time_s".into(), json!(f.apex_time_s));
-    obj.insert("apex_height_m".into(), json!(f.apex_height_m));
-    obj.insert("range_m".into(), json!(f.range_m));
-    obj.insert("landing_speed_m_s".into(), json!(f.landing_speed_m_s));
-    obj.insert("landing_angle_deg".into(), json!(f.landing_angle_deg()));
+    a.model.describe(&model, r.speed_m_s, &mut obj);
+    if let Value::Object(m) = json!(r) {
+        obj.extend(m);
+    }
     if a.json {
         outln!("{}", serde_json::to_string_pretty(&Value::Object(obj))?);
         return Ok(());
@@ -87,20 +72,20 @@ pub fn run(a: ThrowArgs) -> Result<(), UserError> {
     outln!("gravity         {} m/s²", model.gravity_m_s2());
     outln!(
         "launch          {} m/s at {}° above the horizontal",
-        speed,
-        angle
+        r.speed_m_s,
+        r.angle_deg
     );
-    outln!("flight time     {} s", sig(f.flight_time_s, 10));
+    outln!("flight time     {} s", sig(r.flight_time_s, 10));
     outln!(
         "apex            {} m at {} s",
-        sig(f.apex_height_m, 10),
-        sig(f.apex_time_s, 10)
+        sig(r.apex_height_m, 10),
+        sig(r.apex_time_s, 10)
     );
-    outln!("range           {} m", sig(f.range_m, 10));
+    outln!("range           {} m", sig(r.range_m, 10));
     outln!(
         "landing         {} m/s at {}° below the horizontal",
-        sig(f.landing_speed_m_s, 10),
-        sig(f.landing_angle_deg(), 10)
+        sig(r.landing_speed_m_s, 10),
+        sig(r.landing_angle_deg, 10)
     );
     Ok(())
 }

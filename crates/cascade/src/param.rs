@@ -260,6 +260,21 @@ impl Param {
     }
 }
 
+impl Param {
+    /// A whole-number count (balls, trials) given as a signed integer: `v` as `u32` if
+    /// it lies in this parameter's range and fits, else the error naming it.
+    pub fn check_count(self, v: i64) -> Result<u32, ParamError> {
+        match u32::try_from(v) {
+            Ok(n) if self.range().contains(v as f64) => Ok(n),
+            _ => Err(ParamError {
+                parameter: self,
+                value: v as f64,
+                range: self.range(),
+            }),
+        }
+    }
+}
+
 impl fmt::Display for Param {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())

@@ -16,6 +16,7 @@
 //! residual of the re-flown targets and the number of iterations.
 
 use crate::flight::{FlightError, FlightModel, Launch};
+use crate::param::{Param, ParamError};
 use crate::roots::brent;
 use thiserror::Error;
 
@@ -23,15 +24,8 @@ use thiserror::Error;
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum DesignError {
     /// A target is out of range.
-    #[error("{name} must be {range}, got {value}")]
-    InvalidTarget {
-        /// The target, with its unit.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// The valid range.
-        range: &'static str,
-    },
+    #[error("{0}")]
+    Param(#[from] ParamError),
     /// No launch reaches the target.
     #[error("no launch reaches {what}: {why}")]
     Unreachable {
@@ -59,26 +53,19 @@ pub struct Design {
 }
 
 fn check_time(t: f64) -> Result<f64, DesignError> {
-    if t.is_finite() && t > 0.0 {
-        Ok(t)
-    } else {
-        Err(DesignError::InvalidTarget {
-            name: "target flight time (s)",
-            value: t,
-            range: "> 0 and finite",
-        })
-    }
+    Ok(Param::FlightTime.check(t)?)
 }
 
 fn check_angle(a: f64) -> Result<f64, DesignError> {
     if a.is_finite() && a > 0.0 && a <= std::f64::consts::FRAC_PI_2 {
         Ok(a)
     } else {
-        Err(DesignError::InvalidTarget {
-            name: "launch angle (°)",
+        Err(ParamError {
+            parameter: Param::LaunchAngle,
             value: a.to_degrees(),
-            range: "in (0°, 90°]",
-        })
+            range: Param::LaunchAngle.range(),
+        }
+        .into())
     }
 }
 
@@ -165,13 +152,7 @@ pub fn launch_for_time_and_distance<M: FlightModel + ?Sized>(
     distance_m: f64,
 ) -> Result<Design, DesignError> {
     let t = check_time(target_s)?;
-    if !(distance_m.is_finite() && distance_m >= 0.0) {
-        return Err(DesignError::InvalidTarget {
-            name: "catch distance (m)",
-            value: distance_m,
-            range: ">= 0 and finite",
-        });
-    }
+    Param::CatchDistance.check(distance_m)?;
     if distance_m == 0.0 {
         return speed_for_flight_time(model, std::f64::consts::FRAC_PI_2, t);
     }

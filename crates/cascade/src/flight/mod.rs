@@ -29,6 +29,7 @@ pub use quadratic::{QuadraticDrag, QuadraticMethod};
 
 use crate::integrate::IntegrateError;
 use crate::param::{Param, ParamError};
+use serde::Serialize;
 use thiserror::Error;
 
 /// What went wrong building or flying a model. Every variant names the offending value.
@@ -53,7 +54,7 @@ pub(crate) fn check_gravity(g: f64) -> Result<f64, FlightError> {
 }
 
 /// The launch: speed and angle above the horizontal.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Launch {
     speed_m_s: f64,
     angle_rad: f64,
@@ -134,7 +135,7 @@ impl Launch {
 }
 
 /// Position and velocity of a ball, launch point at the origin, y up.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct State {
     /// Horizontal position, m.
     pub x_m: f64,
@@ -154,7 +155,7 @@ impl State {
 }
 
 /// The summary of one flight from launch back to launch height.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Flight {
     /// Time from release back to release height, s.
     pub flight_time_s: f64,
@@ -228,6 +229,96 @@ pub trait FlightModel: Send + Sync {
     }
 }
 
+/// One throw, as a user gives it and as it flies: the launch (speed and angle as given)
+/// and the flight summary, with the landing angle in degrees.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ThrowReport {
+    /// Launch speed u0, m/s.
+    pub speed_m_s: f64,
+    /// Launch angle θ, degrees, as given.
+    pub angle_deg: f64,
+    /// Time from release back to release height, s.
+    pub flight_time_s: f64,
+    /// Time from release to the apex, s.
+    pub apex_time_s: f64,
+    /// Apex height above release, m.
+    pub apex_height_m: f64,
+    /// Horizontal distance at landing, m.
+    pub range_m: f64,
+    /// Speed at landing, m/s.
+    pub landing_speed_m_s: f64,
+    /// Angle of the landing velocity below the horizontal, degrees.
+    pub landing_angle_deg: f64,
+}
+
+/// Flies one throw of `speed_m_s` at `angle_deg` under any model: the launch is checked
+/// (speed > 0, angle in (0°, 90°]) and flown back to release height.
+///
+/// ```
+/// use cascade::flight::{throw, Ideal};
+/// let r = throw(&Ideal::new(9.8).unwrap(), 6.0, 50.0).unwrap();
+/// // Paper eq. (6): T_f = 2 u0 sin θ / g.
+/// assert!((r.flight_time_s - 2.0 * 6.0 * 50f64.to_radians().sin() / 9.8).abs() < 1e-15);
+/// assert!(throw(&Ideal::new(9.8).unwrap(), 6.0, 97.0).is_err());
+/// ```
+pub fn throw<M: FlightModel + ?Sized>(
+    model: &M,
+    speed_m_s: f64,
+    angle_deg: f64,
+) -> Result<ThrowReport, FlightError> {
+    let f = model.flight(&Launch::from_degrees(speed_m_s, angle_deg)?)?;
+    Ok(ThrowReport {
+        speed_m_s,
+        angle_deg,
+        flight_time_s: f.flight_time_s,
+        apex_time_s: f.apex_time_s,
+        apex_height_m: f.apex_height_m,
+        range_m: f.range_m,
+        landing_speed_m_s: f.landing_speed_m_s,
+        landing_angle_deg: f.landing_angle_deg(),
+    })
+}
+
+/// A model's parameters, for a report beside its results.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ModelSummary {
+    /// The model's name ([`FlightModel::name`]).
+    pub model: &'static str,
+    /// Gravity g, m/s².
+    pub gravity_m_s2: f64,
+    /// Linear drag rate λ, 1/s (linear drag only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub linear_drag_per_s: Option<f64>,
+    /// Quadratic drag rate b, 1/m (quadratic drag with a given rate only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub quadratic_drag_per_m: Option<f64>,
+    /// The ball and the air (a physical ball only).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub ball: Option<BallSummary>,
+    /// How quadratic drag is computed: "hodograph" or "integrator" (quadratic drag only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub method: Option<&'static str>,
+}
+
+/// A physical ball's parameters and its drag at one speed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct BallSummary {
+    /// Mass, kg.
+    pub ball_mass_kg: f64,
+    /// Radius, m.
+    pub ball_radius_m: f64,
+    /// Air density ρ, kg/m³.
+    pub air_density_kg_m3: f64,
+    /// Air viscosity μ, Pa·s.
+    pub air_viscosity_pa_s: f64,
+    /// Reynolds number at the given speed.
+    pub reynolds_at_launch: f64,
+    /// Drag coefficient at that Reynolds number.
+    pub drag_coefficient_at_launch: f64,
+    /// Drag rate b = ρ C_d A / (2m) at that speed, 1/m.
+    pub drag_rate_per_m: f64,
+}
+
 pub(crate) fn check_tau(tau_s: f64) -> Result<f64, FlightError> {
     Ok(Param::ShiftedTime.check(tau_s)?)
 }
@@ -253,6 +344,51 @@ impl Model {
             Model::Quadratic(m) => m,
             Model::Ball(m) => m,
         }
+    }
+}
+
+impl Model {
+    /// The model's parameters; a ball's drag is evaluated at `speed_m_s` (its launch
+    /// speed, say).
+    pub fn summary(&self, speed_m_s: f64) -> ModelSummary {
+        let method = |m: QuadraticMethod| match m {
+            QuadraticMethod::Hodograph(_) => "hodograph",
+            QuadraticMethod::Integrator(_) => "integrator",
+        };
+        let mut s = ModelSummary {
+            model: self.name(),
+            gravity_m_s2: self.gravity_m_s2(),
+            linear_drag_per_s: None,
+            quadratic_drag_per_m: None,
+            ball: None,
+            method: None,
+        };
+        match self {
+            Model::Ideal(_) => {}
+            Model::Linear(m) => s.linear_drag_per_s = Some(m.rate_per_s()),
+            Model::Quadratic(m) => {
+                s.quadratic_drag_per_m = Some(m.rate_per_m());
+                s.method = Some(method(m.method()));
+            }
+            Model::Ball(m) => {
+                let (ball, air) = (m.ball(), m.air());
+                let re = m.reynolds(speed_m_s);
+                s.ball = Some(BallSummary {
+                    ball_mass_kg: ball.mass_kg,
+                    ball_radius_m: ball.radius_m,
+                    air_density_kg_m3: air.density_kg_m3,
+                    air_viscosity_pa_s: air.viscosity_pa_s,
+                    reynolds_at_launch: re,
+                    drag_coefficient_at_launch: ball.drag.at(re),
+                    drag_rate_per_m: m.drag_rate_per_m(speed_m_s),
+                });
+                s.method = Some(match m.as_quadratic() {
+                    Some(q) => method(q.method()),
+                    None => "integrator",
+                });
+            }
+        }
+        s
     }
 }
 

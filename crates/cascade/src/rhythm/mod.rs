@@ -21,21 +21,15 @@
 //! fountain (two separate columns). In siteswap terms it is the constant pattern "n".
 
 use crate::flight::{Flight, FlightError, FlightModel, Launch};
+use crate::param::{Param, ParamError, Range};
 use thiserror::Error;
 
 /// What is wrong with a rhythm.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum RhythmError {
     /// A parameter is out of range.
-    #[error("{name} must be {range}, got {value}")]
-    InvalidParameter {
-        /// The parameter, with its unit.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// The valid range.
-        range: String,
-    },
+    #[error("{0}")]
+    Param(#[from] ParamError),
     /// The flight model failed.
     #[error(transparent)]
     Flight(#[from] FlightError),
@@ -52,28 +46,14 @@ pub struct Rhythm {
 impl Rhythm {
     /// n ≥ 1 balls thrown every `beat_s` > 0, each held `dwell_s` (0 ≤ D < n·beat) in a hand.
     pub fn from_beat(balls: u32, beat_s: f64, dwell_s: f64) -> Result<Self, RhythmError> {
-        if balls == 0 {
-            return Err(RhythmError::InvalidParameter {
-                name: "number of balls",
-                value: 0.0,
-                range: ">= 1".into(),
-            });
-        }
-        if !(beat_s.is_finite() && beat_s > 0.0) {
-            return Err(RhythmError::InvalidParameter {
-                name: "beat (s)",
-                value: beat_s,
-                range: "> 0 and finite".into(),
-            });
-        }
+        Param::Balls.check(balls as f64)?;
+        Param::Beat.check(beat_s)?;
         let period = balls as f64 * beat_s;
-        if !(dwell_s.is_finite() && dwell_s >= 0.0 && dwell_s < period) {
-            return Err(RhythmError::InvalidParameter {
-                name: "dwell (s)",
-                value: dwell_s,
-                range: format!("in [0, {period}) (less than the period, so that the ball flies)"),
-            });
-        }
+        Param::Dwell.check_in(
+            dwell_s,
+            Range::new(0.0, true, period, false)
+                .because("shorter than the period, so that the ball flies"),
+        )?;
         Ok(Self {
             balls,
             beat_s,
@@ -83,13 +63,7 @@ impl Rhythm {
 
     /// n balls with one rhythm cycle of `period_s` = n·beat.
     pub fn from_period(balls: u32, period_s: f64, dwell_s: f64) -> Result<Self, RhythmError> {
-        if !(period_s.is_finite() && period_s > 0.0) {
-            return Err(RhythmError::InvalidParameter {
-                name: "period (s)",
-                value: period_s,
-                range: "> 0 and finite".into(),
-            });
-        }
+        Param::Period.check(period_s)?;
         Self::from_beat(balls, period_s / balls.max(1) as f64, dwell_s)
     }
 
@@ -212,13 +186,7 @@ impl<M: FlightModel> Cascade<M> {
 
     /// Every ball in flight at time t ≥ 0 (s), in throw order.
     pub fn balls_in_flight(&self, t_s: f64) -> Result<Vec<BallInFlight>, RhythmError> {
-        if !(t_s.is_finite() && t_s >= 0.0) {
-            return Err(RhythmError::InvalidParameter {
-                name: "time (s)",
-                value: t_s,
-                range: ">= 0 and finite".into(),
-            });
-        }
+        Param::ShiftedTime.check(t_s)?;
         let beat = self.rhythm.beat_s;
         let tf = self.flight.flight_time_s;
         let last = (t_s / beat).floor() as u64;
