@@ -1,12 +1,12 @@
 //! `cascade design`: the drag-corrected launch (u0*, θ*) for a rhythm.
 
-use crate::model_flags::{check_flag, ModelFlags};
+use crate::model_flags::ModelFlags;
 use crate::outln;
 use crate::output::sig;
 use crate::rhythm_flags::RhythmFlags;
 use crate::UserError;
-use cascade::design::{launch_for_time_and_distance, speed_for_flight_time};
-use cascade::flight::{FlightModel, Ideal, Model};
+use cascade::design::design;
+use cascade::flight::FlightModel;
 use clap::Args;
 use serde_json::json;
 
@@ -50,72 +50,21 @@ pub struct DesignArgs {
 pub fn run(a: DesignArgs) -> Result<(), UserError> {
     let rhythm = a.rhythm.rhythm()?;
     let model = a.model.model()?;
-    let target = match a.flight_time {
-        Some(t) => check_flag("--flight-time", t, t > 0.0, "> 0 s and finite")?,
-        None => rhythm.required_flight_time_s(),
-    };
-    let ideal = Model::Ideal(Ideal::new(model.gravity_m_s2())?);
-    let (id, cor) = match a.catch_distance {
-        Some(d) => {
-            let d = check_flag("--catch-distance", d, d >= 0.0, ">= 0 m and finite")?;
-            (
-                launch_for_time_and_distance(&ideal, target, d)?,
-                launch_for_time_and_distance(&model, target, d)?,
-            )
-        }
-        None => {
-            let ang = a.angle.unwrap_or(f64::NAN);
-            let ang = check_flag(
-                "--angle",
-                ang,
-                ang > 0.0 && ang <= 90.0,
-                "in (0, 90] degrees",
-            )?;
-            let th = if ang == 90.0 {
-                std::f64::consts::FRAC_PI_2
-            } else {
-                ang.to_radians()
-            };
-            (
-                speed_for_flight_time(&ideal, th, target)?,
-                speed_for_flight_time(&model, th, target)?,
-            )
-        }
-    };
-    let speed_pct = 100.0 * (cor.launch.speed_m_s() / id.launch.speed_m_s() - 1.0);
-    let angle_change = cor.launch.angle_deg() - id.launch.angle_deg();
+    let target = a
+        .flight_time
+        .unwrap_or_else(|| rhythm.required_flight_time_s());
+    let r = design(&model, target, a.angle, a.catch_distance)?;
+    let (id, cor) = (&r.ideal, &r.corrected);
     if a.json {
         let mut obj = serde_json::Map::new();
-        a.model.describe(&model, cor.launch.speed_m_s(), &mut obj);
+        a.model.describe(&model, cor.speed_m_s, &mut obj);
         obj.insert("balls".into(), json!(rhythm.balls()));
         obj.insert("beat_s".into(), json!(rhythm.beat_s()));
         obj.insert("period_s".into(), json!(rhythm.period_s()));
         obj.insert("dwell_s".into(), json!(rhythm.dwell_s()));
-        obj.insert("target_flight_time_s".into(), json!(target));
-        obj.insert("catch_distance_m".into(), json!(a.catch_distance));
-        obj.insert(
-            "ideal".into(),
-            json!({
-                "speed_m_s": id.launch.speed_m_s(),
-                "angle_deg": id.launch.angle_deg(),
-                "apex_height_m": id.flight.apex_height_m,
-                "range_m": id.flight.range_m,
-            }),
-        );
-        obj.insert(
-            "corrected".into(),
-            json!({
-                "speed_m_s": cor.launch.speed_m_s(),
-                "angle_deg": cor.launch.angle_deg(),
-                "apex_height_m": cor.flight.apex_height_m,
-                "range_m": cor.flight.range_m,
-                "flight_time_s": cor.flight.flight_time_s,
-                "residual": cor.residual,
-                "iterations": cor.iterations,
-            }),
-        );
-        obj.insert("speed_correction_percent".into(), json!(speed_pct));
-        obj.insert("angle_correction_deg".into(), json!(angle_change));
+        if let serde_json::Value::Object(m) = json!(r) {
+            obj.extend(m);
+        }
         outln!(
             "{}",
             serde_json::to_string_pretty(&serde_json::Value::Object(obj))?
@@ -135,22 +84,22 @@ pub fn run(a: DesignArgs) -> Result<(), UserError> {
     outln!("model           {}", model.name());
     outln!(
         "ideal           {} m/s at {}°, apex {} m, range {} m",
-        sig(id.launch.speed_m_s(), 8),
-        sig(id.launch.angle_deg(), 8),
-        sig(id.flight.apex_height_m, 6),
-        sig(id.flight.range_m, 6)
+        sig(id.speed_m_s, 8),
+        sig(id.angle_deg, 8),
+        sig(id.apex_height_m, 6),
+        sig(id.range_m, 6)
     );
     outln!(
         "corrected       {} m/s at {}°, apex {} m, range {} m",
-        sig(cor.launch.speed_m_s(), 8),
-        sig(cor.launch.angle_deg(), 8),
-        sig(cor.flight.apex_height_m, 6),
-        sig(cor.flight.range_m, 6)
+        sig(cor.speed_m_s, 8),
+        sig(cor.angle_deg, 8),
+        sig(cor.apex_height_m, 6),
+        sig(cor.range_m, 6)
     );
     outln!(
         "correction      speed {:+.4}%, angle {:+.4}°   (residual {:.1e}, {} iterations)",
-        speed_pct,
-        angle_change,
+        r.speed_correction_percent,
+        r.angle_correction_deg,
         cor.residual,
         cor.iterations
     );

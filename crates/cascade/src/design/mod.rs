@@ -18,6 +18,7 @@
 use crate::flight::{FlightError, FlightModel, Launch};
 use crate::param::{Param, ParamError};
 use crate::roots::brent;
+use serde::Serialize;
 use thiserror::Error;
 
 /// Why a launch could not be designed.
@@ -34,13 +35,16 @@ pub enum DesignError {
         /// Why not.
         why: String,
     },
+    /// Neither a launch angle nor a catch distance was given.
+    #[error("give a launch angle or a catch distance")]
+    NoTarget,
     /// The flight model failed.
     #[error(transparent)]
     Flight(#[from] FlightError),
 }
 
 /// A designed launch and how well it meets its targets.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Design {
     /// The launch found.
     pub launch: Launch,
@@ -226,5 +230,116 @@ pub fn launch_for_time_and_distance<M: FlightModel + ?Sized>(
     Err(DesignError::Unreachable {
         what: what(),
         why: "Newton's method did not converge (the drag may be too strong for that range)".into(),
+    })
+}
+
+/// The ideal (no-drag) launch for the same targets.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct IdealLaunch {
+    /// Launch speed, m/s.
+    pub speed_m_s: f64,
+    /// Launch angle, degrees.
+    pub angle_deg: f64,
+    /// Apex height, m.
+    pub apex_height_m: f64,
+    /// Range, m.
+    pub range_m: f64,
+}
+
+/// The drag-corrected launch, re-flown with the model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct CorrectedLaunch {
+    /// Launch speed u0*, m/s.
+    pub speed_m_s: f64,
+    /// Launch angle θ*, degrees.
+    pub angle_deg: f64,
+    /// Apex height, m.
+    pub apex_height_m: f64,
+    /// Range, m.
+    pub range_m: f64,
+    /// Flight time, s.
+    pub flight_time_s: f64,
+    /// Largest relative residual of the targets when re-flown.
+    pub residual: f64,
+    /// Iterations (0 for a closed form).
+    pub iterations: usize,
+}
+
+/// The ideal and the drag-corrected launch for one target, and the correction.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct DesignReport {
+    /// The target flight time, s.
+    pub target_flight_time_s: f64,
+    /// The target catch distance, m (when one was given).
+    pub catch_distance_m: Option<f64>,
+    /// The launch without air.
+    pub ideal: IdealLaunch,
+    /// The launch under the model.
+    pub corrected: CorrectedLaunch,
+    /// 100 (u0*/u0 - 1), percent.
+    pub speed_correction_percent: f64,
+    /// θ* - θ, degrees.
+    pub angle_correction_deg: f64,
+}
+
+/// Designs the launch for a flight of `flight_time_s`, at the launch angle `angle_deg`
+/// (degrees, in (0°, 90°]) or, with `catch_distance_m`, landing that far away (then the
+/// angle is free, and checked only if given): the ideal launch, the one under `model`,
+/// and the correction between them.
+///
+/// ```
+/// use cascade::design::design;
+/// use cascade::flight::QuadraticDrag;
+/// let model = QuadraticDrag::new(9.81, 0.01).unwrap();
+/// let r = design(&model, 0.9, Some(70.0), None).unwrap();
+/// // Without air u0 = g T / (2 sin θ) (eq. 8); drag asks for a little more.
+/// let ideal = 9.81 * 0.9 / (2.0 * 70f64.to_radians().sin());
+/// assert!((r.ideal.speed_m_s - ideal).abs() < 1e-12);
+/// assert!(r.speed_correction_percent > 0.0);
+/// assert!((r.corrected.flight_time_s - 0.9).abs() < 1e-10);
+/// ```
+pub fn design<M: FlightModel + ?Sized>(
+    model: &M,
+    flight_time_s: f64,
+    angle_deg: Option<f64>,
+    catch_distance_m: Option<f64>,
+) -> Result<DesignReport, DesignError> {
+    let t = check_time(flight_time_s)?;
+    let ideal_model = crate::flight::Ideal::new(model.gravity_m_s2())?;
+    let angle_rad = match angle_deg {
+        Some(a) => Some(Launch::from_degrees(1.0, a)?.angle_rad()),
+        None => None,
+    };
+    let (id, cor) = match (catch_distance_m, angle_rad) {
+        (Some(d), _) => (
+            launch_for_time_and_distance(&ideal_model, t, d)?,
+            launch_for_time_and_distance(model, t, d)?,
+        ),
+        (None, Some(th)) => (
+            speed_for_flight_time(&ideal_model, th, t)?,
+            speed_for_flight_time(model, th, t)?,
+        ),
+        (None, None) => return Err(DesignError::NoTarget),
+    };
+    Ok(DesignReport {
+        target_flight_time_s: t,
+        catch_distance_m,
+        ideal: IdealLaunch {
+            speed_m_s: id.launch.speed_m_s(),
+            angle_deg: id.launch.angle_deg(),
+            apex_height_m: id.flight.apex_height_m,
+            range_m: id.flight.range_m,
+        },
+        corrected: CorrectedLaunch {
+            speed_m_s: cor.launch.speed_m_s(),
+            angle_deg: cor.launch.angle_deg(),
+            apex_height_m: cor.flight.apex_height_m,
+            range_m: cor.flight.range_m,
+            flight_time_s: cor.flight.flight_time_s,
+            residual: cor.residual,
+            iterations: cor.iterations,
+        },
+        speed_correction_percent: 100.0 * (cor.launch.speed_m_s() / id.launch.speed_m_s() - 1.0),
+        angle_correction_deg: cor.launch.angle_deg() - id.launch.angle_deg(),
     })
 }
