@@ -1,12 +1,11 @@
 //! `cascade schedule`: the position of every ball in flight over time.
 
-use crate::model_flags::{check_flag, ModelFlags};
+use crate::model_flags::ModelFlags;
 use crate::output::check_write;
 use crate::rhythm_flags::RhythmFlags;
 use crate::throw::LaunchFlags;
 use crate::UserError;
-use cascade::flight::FlightModel;
-use cascade::rhythm::Cascade;
+use cascade::rhythm::{Cascade, RhythmError, Schedule};
 use clap::{Args, ValueEnum};
 use serde_json::json;
 use std::io::Write;
@@ -65,92 +64,35 @@ pub fn run(a: ScheduleArgs) -> Result<(), UserError> {
     let rhythm = a.rhythm.rhythm()?;
     let launch = a.launch.launch()?;
     let model = a.model.model()?;
-    let cycles = check_flag(
-        "--cycles",
-        a.cycles,
-        a.cycles > 0.0 && a.cycles <= 1e6,
-        "in (0, 1e6]",
-    )?;
-    let step = check_flag("--step", a.step, a.step > 0.0, "> 0 s and finite")?;
-    let t_end = cycles * rhythm.period_s();
-    let samples = (t_end / step).floor() as u64 + 1;
-    if samples > 10_000_000 {
-        return Err(UserError(format!(
-            "--cycles / --step asks for {samples} samples; at most 10 000 000 are allowed"
-        )));
-    }
     let cascade = Cascade::new(rhythm, model, launch)?;
-    let mut rows = Vec::new();
-    for i in 0..samples {
-        let t = i as f64 * step;
-        for b in cascade.balls_in_flight(t)? {
-            rows.push((t, b));
-        }
-    }
+    let schedule = cascade.schedule(a.cycles, a.step).map_err(|e| match e {
+        RhythmError::TooManySamples { samples } => UserError(format!(
+            "--cycles / --step asks for {samples} samples; at most 10 000 000 are allowed"
+        )),
+        e => e.into(),
+    })?;
     let out = std::io::stdout();
     let mut w = std::io::BufWriter::new(out.lock());
-    check_write(write_rows(
-        &mut w,
-        a.format,
-        &cascade,
-        &rows,
-        a.launch.speed,
-        a.launch.angle,
-    ))
+    check_write(match a.format {
+        Format::Csv => schedule.write_csv(&mut w),
+        Format::Json => write_json(&mut w, &schedule, a.launch.speed, a.launch.angle),
+    })?;
+    check_write(w.flush())
 }
 
-fn write_rows<M: FlightModel>(
+/// The schedule with the launch as given, keys in alphabetical order.
+fn write_json(
     w: &mut impl Write,
-    format: Format,
-    cascade: &Cascade<M>,
-    rows: &[(f64, cascade::rhythm::BallInFlight)],
+    schedule: &Schedule,
     speed: f64,
     angle: f64,
 ) -> std::io::Result<()> {
-    let rhythm = cascade.rhythm();
-    match format {
-        Format::Csv => {
-            writeln!(w, "t_s,throw,cycle,slot,hand,ball,x_m,y_m")?;
-            let (mut rt, mut rx, mut ry) =
-                (ryu::Buffer::new(), ryu::Buffer::new(), ryu::Buffer::new());
-            for (t, b) in rows {
-                writeln!(
-                    w,
-                    "{},{},{},{},{},{},{},{}",
-                    rt.format(*t),
-                    b.id.throw,
-                    b.id.cycle,
-                    b.id.slot,
-                    b.id.hand,
-                    b.id.ball,
-                    rx.format(b.x_m),
-                    ry.format(b.y_m)
-                )?;
-            }
-        }
-        Format::Json => {
-            let f = cascade.flight();
-            let v = json!({
-                "model": cascade.model().name(),
-                "balls": rhythm.balls(),
-                "beat_s": rhythm.beat_s(),
-                "period_s": rhythm.period_s(),
-                "dwell_s": rhythm.dwell_s(),
-                "speed_m_s": speed,
-                "angle_deg": angle,
-                "flight_time_s": f.flight_time_s,
-                "range_m": f.range_m,
-                "rows": rows.iter().map(|(t, b)| json!({
-                    "t_s": t, "throw": b.id.throw, "cycle": b.id.cycle, "slot": b.id.slot,
-                    "hand": b.id.hand, "ball": b.id.ball, "x_m": b.x_m, "y_m": b.y_m,
-                })).collect::<Vec<_>>(),
-            });
-            writeln!(
-                w,
-                "{}",
-                serde_json::to_string_pretty(&v).map_err(std::io::Error::other)?
-            )?;
-        }
-    }
-    w.flush()
+    let mut v = json!(schedule);
+    v["speed_m_s"] = json!(speed);
+    v["angle_deg"] = json!(angle);
+    writeln!(
+        w,
+        "{}",
+        serde_json::to_string_pretty(&v).map_err(std::io::Error::other)?
+    )
 }

@@ -22,6 +22,7 @@
 
 use crate::flight::{Flight, FlightError, FlightModel, Launch};
 use crate::param::{Param, ParamError, Range};
+use serde::Serialize;
 use thiserror::Error;
 
 /// What is wrong with a rhythm.
@@ -30,6 +31,12 @@ pub enum RhythmError {
     /// A parameter is out of range.
     #[error("{0}")]
     Param(#[from] ParamError),
+    /// A schedule would hold too many samples.
+    #[error("cycles / step asks for {samples} samples; at most 10 000 000 are allowed")]
+    TooManySamples {
+        /// The samples asked for.
+        samples: f64,
+    },
     /// The flight model failed.
     #[error(transparent)]
     Flight(#[from] FlightError),
@@ -138,6 +145,75 @@ pub struct BallInFlight {
     pub y_m: f64,
 }
 
+/// Most sample times of one [`Cascade::schedule`].
+pub const MAX_SAMPLES: u64 = 10_000_000;
+
+/// One ball in flight at one sample time of a schedule.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ScheduleRow {
+    /// Sample time, s.
+    pub t_s: f64,
+    /// Throw number j.
+    pub throw: u64,
+    /// Cycle k.
+    pub cycle: u64,
+    /// Slot m.
+    pub slot: u32,
+    /// Throwing hand.
+    pub hand: u8,
+    /// Ball.
+    pub ball: u32,
+    /// Horizontal position, m.
+    pub x_m: f64,
+    /// Height above release, m.
+    pub y_m: f64,
+}
+
+/// Every ball's position over time: the schedule of a [`Cascade`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Schedule {
+    /// The flight model's name.
+    pub model: &'static str,
+    /// Number of balls.
+    pub balls: u32,
+    /// Beat, s.
+    pub beat_s: f64,
+    /// Period, s.
+    pub period_s: f64,
+    /// Dwell, s.
+    pub dwell_s: f64,
+    /// The reference flight's time, s.
+    pub flight_time_s: f64,
+    /// The reference flight's range, m.
+    pub range_m: f64,
+    /// The samples, in time order, each ball in throw order.
+    pub rows: Vec<ScheduleRow>,
+}
+
+impl Schedule {
+    /// The rows as CSV (`t_s,throw,cycle,slot,hand,ball,x_m,y_m`, shortest round-trip
+    /// numbers).
+    pub fn write_csv(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
+        writeln!(w, "t_s,throw,cycle,slot,hand,ball,x_m,y_m")?;
+        let (mut rt, mut rx, mut ry) = (ryu::Buffer::new(), ryu::Buffer::new(), ryu::Buffer::new());
+        for r in &self.rows {
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{}",
+                rt.format(r.t_s),
+                r.throw,
+                r.cycle,
+                r.slot,
+                r.hand,
+                r.ball,
+                rx.format(r.x_m),
+                ry.format(r.y_m)
+            )?;
+        }
+        Ok(())
+    }
+}
+
 /// A rhythm flown with one launch and one flight model: the paper's n-ball cascade.
 #[derive(Clone, Copy, Debug)]
 pub struct Cascade<M: FlightModel> {
@@ -182,6 +258,56 @@ impl<M: FlightModel> Cascade<M> {
     /// Flight time minus the required one (T - D), s: zero when synchronized.
     pub fn timing_mismatch_s(&self) -> f64 {
         self.flight.flight_time_s - self.rhythm.required_flight_time_s()
+    }
+
+    /// The position of every ball in flight, sampled every `step_s` > 0 over `cycles`
+    /// (in (0, 1e6]) rhythm cycles from t = 0: at most [`MAX_SAMPLES`] sample times.
+    ///
+    /// ```
+    /// use cascade::flight::{Ideal, Launch};
+    /// use cascade::rhythm::{Cascade, Rhythm};
+    /// let r = Rhythm::from_period(3, 0.9, 0.0).unwrap();
+    /// let th = 70f64.to_radians();
+    /// // u0 = g T / (2 sin θ) (eq. 8) flies exactly one period
+    /// let c = Cascade::new(r, Ideal::new(9.81).unwrap(), Launch::new(9.81 * 0.9 / (2.0 * th.sin()), th).unwrap()).unwrap();
+    /// let s = c.schedule(1.0, 0.1).unwrap();
+    /// // 10 samples (t = 0, 0.1, …, 0.9 s); 3 balls aloft except at the release instants
+    /// assert_eq!(s.rows.iter().filter(|r| r.t_s > 0.05 && r.t_s < 0.25).count(), 6);
+    /// ```
+    pub fn schedule(&self, cycles: f64, step_s: f64) -> Result<Schedule, RhythmError> {
+        let cycles = Param::Cycles.check(cycles)?;
+        let step = Param::SampleStep.check(step_s)?;
+        let t_end = cycles * self.rhythm.period_s();
+        let samples = (t_end / step).floor() + 1.0;
+        if samples > MAX_SAMPLES as f64 {
+            return Err(RhythmError::TooManySamples { samples });
+        }
+        let mut rows = Vec::new();
+        for i in 0..samples as u64 {
+            let t = i as f64 * step;
+            for b in self.balls_in_flight(t)? {
+                rows.push(ScheduleRow {
+                    t_s: t,
+                    throw: b.id.throw,
+                    cycle: b.id.cycle,
+                    slot: b.id.slot,
+                    hand: b.id.hand,
+                    ball: b.id.ball,
+                    x_m: b.x_m,
+                    y_m: b.y_m,
+                });
+            }
+        }
+        Ok(Schedule {
+            model: self.model.name(),
+            balls: self.rhythm.balls,
+            beat_s: self.rhythm.beat_s,
+            period_s: self.rhythm.period_s(),
+            dwell_s: self.rhythm.dwell_s,
+            flight_time_s: self.flight.flight_time_s,
+            range_m: self.flight.range_m,
+            rows,
+        })
     }
 
     /// Every ball in flight at time t ≥ 0 (s), in throw order.
