@@ -3,12 +3,79 @@
 //! monotone functions. Knows nothing of juggling.
 //!
 //! Source: R. P. Brent, *Algorithms for Minimization without Derivatives* (1973), ch. 4.
+//!
+//! ```
+//! use cascade::roots::Bracket;
+//! // The positive root of x² - 2 on [1, 2], to full precision (tolerance 0: a few ulps).
+//! let root = Bracket::new(1.0, 2.0).solve(|x| x * x - 2.0).unwrap();
+//! assert!((root.x - 2f64.sqrt()).abs() < 1e-15);
+//! assert!(root.evaluations < 20);
+//! // No sign change, no root.
+//! assert!(Bracket::new(3.0, 4.0).solve(|x| x * x - 2.0).is_none());
+//! ```
+
+/// A bracket [a, b] to search for a root by Brent's method; the values of f at its
+/// ends, if known, save two evaluations, and the tolerance defaults to 0 (the bracket
+/// shrinks to 2 ulps of the root).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bracket {
+    a: f64,
+    b: f64,
+    values: Option<(f64, f64)>,
+    xtol: f64,
+}
+
+/// A root found, and what it cost.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Root {
+    /// The root.
+    pub x: f64,
+    /// Evaluations of f made by the search (not counting the ends given).
+    pub evaluations: usize,
+}
+
+impl Bracket {
+    /// The bracket [a, b].
+    pub fn new(a: f64, b: f64) -> Self {
+        Self {
+            a,
+            b,
+            values: None,
+            xtol: 0.0,
+        }
+    }
+
+    /// With f(a) and f(b) already known.
+    pub fn with_values(mut self, fa: f64, fb: f64) -> Self {
+        self.values = Some((fa, fb));
+        self
+    }
+
+    /// Stop when the bracket is below `xtol` (absolute) plus 2 ulps of the root.
+    pub fn with_tolerance(mut self, xtol: f64) -> Self {
+        self.xtol = xtol;
+        self
+    }
+
+    /// The root of f in the bracket, or None where f(a) and f(b) have the same sign or
+    /// are not finite.
+    pub fn solve<F: FnMut(f64) -> f64>(self, mut f: F) -> Option<Root> {
+        let (fa, fb, extra) = match self.values {
+            Some((fa, fb)) => (fa, fb, 0),
+            None => (f(self.a), f(self.b), 2),
+        };
+        brent(f, self.a, self.b, fa, fb, self.xtol).map(|(x, n)| Root {
+            x,
+            evaluations: n + extra,
+        })
+    }
+}
 
 /// A root x of f in [a, b], given f(a) and f(b) of opposite signs (or one of them 0),
 /// located until the bracket is below `xtol` (absolute) plus 2 ulps of x. Returns the
 /// root and the number of evaluations of f. A point where f is exactly 0 is returned as
 /// it is.
-pub fn brent<F: FnMut(f64) -> f64>(
+pub(crate) fn brent<F: FnMut(f64) -> f64>(
     mut f: F,
     a: f64,
     b: f64,

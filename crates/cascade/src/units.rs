@@ -1,4 +1,12 @@
 //! Physical constants. Each name carries its unit; each doc gives its source.
+//!
+//! ```
+//! use cascade::units::{AIR_DENSITY_20C_KG_M3, STANDARD_GRAVITY_M_S2};
+//! // A 1 m drop without air takes sqrt(2h/g) = 0.4516 s under standard gravity.
+//! let t = (2.0 * 1.0 / STANDARD_GRAVITY_M_S2).sqrt();
+//! assert!((t - 0.451_600_755).abs() < 1e-9);
+//! assert!(AIR_DENSITY_20C_KG_M3 > 1.0);
+//! ```
 
 /// Standard gravity, m/s². Source: CGPM 1901 (3rd CGPM), exact by definition.
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.806_65;

@@ -14,10 +14,20 @@
 //! Newton's method in the velocity components (v0x, v0y) with a central-difference
 //! Jacobian, started from the ideal launch. Both stop at 1e-12 relative and report the
 //! residual of the re-flown targets and the number of iterations.
+//!
+//! ```
+//! use cascade::design::speed_for_flight_time;
+//! use cascade::flight::QuadraticDrag;
+//! // Reference case 1 (tests/data/flights.csv): b = 0.01 1/m, θ = 50°, the ideal
+//! // flight time 0.938 s asks for u0* = 6.0493173511 m/s instead of 6.
+//! let d = speed_for_flight_time(&QuadraticDrag::new(9.8, 0.01).unwrap(),
+//!     50f64.to_radians(), 0.938_013_603_819_156_8).unwrap();
+//! assert!((d.launch.speed_m_s() - 6.049_317_351_108_117_7).abs() < 1e-11);
+//! ```
 
 use crate::flight::{FlightError, FlightModel, Launch};
 use crate::param::{Param, ParamError};
-use crate::roots::brent;
+use crate::roots::Bracket;
 use serde::Serialize;
 use thiserror::Error;
 
@@ -118,20 +128,16 @@ pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
         evals += 1;
     }
     let mut err = None;
-    let root = brent(
-        |u| match tf(u) {
+    let root = Bracket::new(lo, hi)
+        .with_values(f_lo, f_hi)
+        .solve(|u| match tf(u) {
             Ok(v) => v,
             Err(e) => {
                 err = Some(e);
                 f64::NAN
             }
-        },
-        lo,
-        hi,
-        f_lo,
-        f_hi,
-        0.0,
-    );
+        })
+        .map(|r| (r.x, r.evaluations));
     if let Some(e) = err {
         return Err(e.into());
     }

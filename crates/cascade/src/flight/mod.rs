@@ -12,6 +12,22 @@
 //! | linear drag F = -mλv | [`LinearDrag`] | eqs. (26)-(34) | closed form, Lambert W |
 //! | quadratic drag F = -mb·abs(v)v | [`QuadraticDrag`] | eqs. (20)-(25) | hodograph quadrature, or the integrator |
 //! | a physical ball | [`BallDrag`] | b = ρ C_d A / (2m), C_d(Re) | as quadratic, or the integrator |
+//!
+//! A new model is one type implementing [`FlightModel`] (closed forms for the inverse
+//! problems are optional methods) and one variant of [`Model`]; design, stability,
+//! patterns and the Monte Carlo take any `FlightModel`.
+//!
+//! ```
+//! use cascade::flight::{FlightModel, Ideal, Launch, LinearDrag, QuadraticDrag};
+//! let launch = Launch::from_degrees(6.0, 50.0).unwrap();
+//! let ideal = Ideal::new(9.8).unwrap().flight(&launch).unwrap();
+//! let linear = LinearDrag::new(9.8, 0.1).unwrap().flight(&launch).unwrap();
+//! let quad = QuadraticDrag::new(9.8, 0.01).unwrap().flight(&launch).unwrap();
+//! // 40-digit reference (tests/data/flights.csv, case 1): drag shortens the flight
+//! assert!((linear.flight_time_s - 0.923_792_419_175_659_6).abs() < 1e-15);
+//! assert!((quad.flight_time_s - 0.930_488_469_520_949_4).abs() < 1e-14);
+//! assert!(quad.flight_time_s < ideal.flight_time_s);
+//! ```
 
 mod ball;
 mod hodograph;

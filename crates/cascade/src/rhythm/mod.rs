@@ -270,9 +270,9 @@ impl<M: FlightModel> Cascade<M> {
     /// let th = 70f64.to_radians();
     /// // u0 = g T / (2 sin θ) (eq. 8) flies exactly one period
     /// let c = Cascade::new(r, Ideal::new(9.81).unwrap(), Launch::new(9.81 * 0.9 / (2.0 * th.sin()), th).unwrap()).unwrap();
-    /// let s = c.schedule(1.0, 0.1).unwrap();
-    /// // 10 samples (t = 0, 0.1, …, 0.9 s); 3 balls aloft except at the release instants
-    /// assert_eq!(s.rows.iter().filter(|r| r.t_s > 0.05 && r.t_s < 0.25).count(), 6);
+    /// let s = c.schedule(2.0, 0.1).unwrap();
+    /// // once all are thrown, 3 balls are aloft: at t = 1.0 s and 1.1 s, throws 1, 2, 3
+    /// assert_eq!(s.rows.iter().filter(|r| r.t_s > 0.95 && r.t_s < 1.15).count(), 6);
     /// ```
     pub fn schedule(&self, cycles: f64, step_s: f64) -> Result<Schedule, RhythmError> {
         let cycles = Param::Cycles.check(cycles)?;
@@ -362,7 +362,7 @@ mod tests {
         assert!(Rhythm::from_period(3, -0.6, 0.0).is_err());
         let e = Rhythm::from_period(3, 0.6, 0.6).unwrap_err();
         assert!(
-            e.to_string().starts_with("dwell (s) must be in [0, 0.6)"),
+            e.to_string().starts_with("dwell must be in [0, 0.6) s"),
             "{e}"
         );
     }

@@ -22,7 +22,7 @@
 use crate::design::speed_for_flight_time;
 use crate::flight::{FlightModel, Launch};
 use crate::rhythm::{Rhythm, RhythmError};
-use crate::roots::brent;
+use crate::roots::Bracket;
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
 
@@ -174,7 +174,11 @@ fn speed_change<M: FlightModel + ?Sized>(
     if target < tf0 {
         // T_f → 0 as u → 0: bracket [tiny, u0]
         let lo = u0 * 1e-9;
-        brent(f, lo, u0, f(lo), tf0 - target, 0.0).map(|(u, _)| u - u0)
+        let flo = f(lo);
+        Bracket::new(lo, u0)
+            .with_values(flo, tf0 - target)
+            .solve(f)
+            .map(|r| r.x - u0)
     } else {
         let mut hi = 2.0 * u0;
         while f(hi) < 0.0 {
@@ -183,7 +187,11 @@ fn speed_change<M: FlightModel + ?Sized>(
                 return None;
             }
         }
-        brent(f, u0, hi, tf0 - target, f(hi), 0.0).map(|(u, _)| u - u0)
+        let fhi = f(hi);
+        Bracket::new(u0, hi)
+            .with_values(tf0 - target, fhi)
+            .solve(f)
+            .map(|r| r.x - u0)
     }
 }
 
@@ -195,7 +203,10 @@ fn angle_for<M: FlightModel + ?Sized>(model: &M, u: f64, target: f64) -> Option<
     if flo > 0.0 || fhi < 0.0 || !flo.is_finite() || !fhi.is_finite() {
         return None;
     }
-    brent(f, lo, FRAC_PI_2, flo, fhi, 0.0).map(|(t, _)| t)
+    Bracket::new(lo, FRAC_PI_2)
+        .with_values(flo, fhi)
+        .solve(f)
+        .map(|r| r.x)
 }
 
 /// Analyzes the cascade of `rhythm` thrown with `launch` under `model`.
