@@ -36,6 +36,7 @@ mod lanes;
 mod linear;
 mod quadratic;
 mod series;
+pub mod table;
 
 pub use ball::{Air, Ball, BallDrag, DragCoefficient};
 pub use hodograph::Hodograph;
