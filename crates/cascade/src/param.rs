@@ -238,6 +238,10 @@ params! {
     Cycles => "cycles", "", Range::new(0.0, false, 1e6, true);
     /// Number of hand periods to simulate.
     Periods => "periods", "", Range::new(0.0, false, 1e5, true);
+    /// Depth of the scoop a hand carries a ball through.
+    ScoopDepth => "scoop depth", "m", Range::at_least(0.0);
+    /// Length of a simulated time window.
+    Duration => "duration", "s", Range::above(0.0);
 }
 
 impl Param {
