@@ -218,7 +218,7 @@ struct Setup {
 }
 
 fn setup(a: &MonteCarloArgs) -> Result<Setup, UserError> {
-    let (ss, _) = crate::siteswap::valid_pattern(&a.pattern)?;
+    let ss = cascade::pattern::siteswap::ValidSiteswap::parse(&a.pattern)?;
     let (timing, hands) = a.juggle.timing_and_hands()?;
     let model = a.model.model()?;
     let ball_radius = match a.ball_radius {
@@ -307,10 +307,10 @@ fn setup(a: &MonteCarloArgs) -> Result<Setup, UserError> {
         "trials": a.trials,
         "throws": a.throws,
         "seed": a.seed,
-        "beat_s": timing.beat_s,
-        "dwell_s": timing.dwell_s,
-        "dwell_ratio": timing.dwell_ratio,
-        "vacant_s": timing.vacant_s,
+        "beat_s": timing.beat_s(),
+        "dwell_s": timing.dwell_s(),
+        "dwell_ratio": timing.dwell_ratio(),
+        "vacant_s": timing.vacant_s(),
         "sigma_time_s": noise.sigma_time_s,
         "sigma_speed_m_s": noise.sigma_speed_m_s,
         "sigma_angle_deg": a.sigma_angle,
@@ -320,8 +320,8 @@ fn setup(a: &MonteCarloArgs) -> Result<Setup, UserError> {
         "reach_radius_m": criteria.reach_radius_m,
         "ball_radius_m": criteria.ball_radius_m,
         "min_phase_fraction": criteria.min_phase_fraction,
-        "hand_separation_m": hands.separation_m,
-        "catch_offset_m": hands.catch_offset_m,
+        "hand_separation_m": hands.separation_m(),
+        "catch_offset_m": hands.catch_offset_m(),
         "model": Value::Object(m),
     });
     Ok(Setup {

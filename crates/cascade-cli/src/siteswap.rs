@@ -1,16 +1,15 @@
 //! `cascade siteswap` and `cascade pattern`: siteswap notation, and patterns flown with
 //! real flight physics.
 
-use crate::model_flags::{check_flag, ModelFlags};
+use crate::flags::named;
+use crate::model_flags::ModelFlags;
 use crate::outln;
 use crate::output::{check_write, sig, AtomicFile};
 use crate::UserError;
-use cascade::flight::FlightModel;
-use cascade::pattern::juggle::{Dwell, Hands, Juggle, Timing};
-use cascade::pattern::siteswap::{Analysis, Siteswap};
+use cascade::param::Param;
+use cascade::pattern::juggle::{Dwell, Hands, Juggle, JuggleError, Timing};
+use cascade::pattern::siteswap::{analyze, Analysis, PatternError, ValidSiteswap};
 use clap::Args;
-use serde_json::json;
-use std::io::Write;
 use std::path::PathBuf;
 
 /// Analyze a siteswap: validity (and why not), balls, period, states, ground state,
@@ -81,17 +80,14 @@ fn print_analysis(a: &Analysis) -> Result<(), UserError> {
     Ok(())
 }
 
-fn analysis_json(a: &Analysis) -> serde_json::Value {
-    serde_json::to_value(a).unwrap_or_else(|_| json!({}))
-}
-
 /// Runs `cascade siteswap`; returns the exit code (0 valid, 1 invalid).
 pub fn run_siteswap(a: SiteswapArgs) -> Result<u8, UserError> {
-    let ss = Siteswap::parse(&a.pattern)
-        .map_err(|e| UserError(format!("cannot read the pattern '{}': {e}", a.pattern)))?;
-    let an = ss.analyze();
+    let an = analyze(&a.pattern).map_err(|source| PatternError::Unreadable {
+        pattern: a.pattern.clone(),
+        source,
+    })?;
     if a.json {
-        outln!("{}", serde_json::to_string_pretty(&analysis_json(&an))?);
+        outln!("{}", serde_json::to_string_pretty(&an)?);
     } else {
         print_analysis(&an)?;
     }
@@ -150,124 +146,61 @@ pub struct PatternArgs {
 }
 
 pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
-    let (ss, an) = valid_pattern(&a.pattern)?;
+    let siteswap = ValidSiteswap::parse(&a.pattern)?;
     let (timing, hands) = a.juggle.timing_and_hands()?;
-    let beat = timing.beat_s;
-    let periods = check_flag(
-        "--periods",
-        a.periods,
-        a.periods > 0.0 && a.periods <= 1e5,
-        "in (0, 1e5]",
-    )?;
-    let step = check_flag(
-        "--sample-step",
-        a.sample_step,
-        a.sample_step > 0.0,
-        "> 0 s and finite",
-    )?;
     let model = a.model.model()?;
-    let radius = match a.ball_radius {
-        Some(r) => check_flag("--ball-radius", r, r > 0.0, "> 0 m and finite")?,
-        None => match &model {
-            cascade::flight::Model::Ball(b) => b.ball().radius_m,
-            _ => 0.0325,
-        },
-    };
-    let juggle = Juggle::new(ss.clone(), timing, hands, model)?;
-    let duration = periods * ss.hand_period() as f64 * beat;
-    if duration / step > 1e7 {
-        return Err(UserError(
-            "--periods / --sample-step asks for more than 10 000 000 samples".into(),
-        ));
+    let juggle = Juggle::new(siteswap, timing, hands, model)?;
+    let mut report = juggle
+        .report()
+        .periods(a.periods)
+        .sample_step_s(a.sample_step);
+    if let Some(r) = a.ball_radius {
+        report = report.ball_radius_m(r);
     }
-    let sim = juggle.simulate(duration, step)?;
-    let closest = sim.closest_approach();
-    let touching = closest.is_some_and(|c| c.distance_m < 2.0 * radius);
-    let balls = an.balls.unwrap_or(0);
-    let uniform = an.max_throw == balls && !an.multiplex && an.states.len() == 1;
-    let (sh_l, sh_r) = timing.shannon(balls);
+    let report = report.run().map_err(|e| match e {
+        JuggleError::TooManySamples { .. } => {
+            UserError("--periods / --sample-step asks for more than 10 000 000 samples".into())
+        }
+        e => named(e, &[(Param::SampleStep, "--sample-step")]),
+    })?;
 
     if let Some(path) = &a.trajectory {
         let mut f = AtomicFile::create(path)?;
-        let mut buf = ryu::Buffer::new();
-        let w = f.writer();
-        let mut write_all = || -> std::io::Result<()> {
-            writeln!(w, "t_s,ball,x_m,y_m,state")?;
-            for s in sim.samples() {
-                let t = buf.format(s.t_s).to_string();
-                let x = buf.format(s.x_m).to_string();
-                writeln!(
-                    w,
-                    "{t},{},{x},{},{}",
-                    s.ball,
-                    buf.format(s.y_m),
-                    if s.in_flight { "in_flight" } else { "in_hand" }
-                )?;
-            }
-            Ok(())
-        };
-        check_write(write_all())?;
+        check_write(report.write_trajectory_csv(f.writer()))?;
         f.commit()?;
     }
 
     if a.json {
-        let v = json!({
-            "analysis": analysis_json(&an),
-            "model": juggle.model().name(),
-            "timing": {
-                "beat_s": timing.beat_s,
-                "dwell_s": timing.dwell_s,
-                "vacant_s": timing.vacant_s,
-                "dwell_ratio": timing.dwell_ratio,
-                "flight_time_uniform_s": timing.flight_time_s(balls),
-            },
-            "shannon": {
-                "uniform": uniform,
-                "lhs_f_plus_d_times_h": sh_l,
-                "rhs_v_plus_d_times_n": sh_r,
-                "holds": !uniform || (sh_l - sh_r).abs() <= 1e-12 * sh_r.abs().max(1.0),
-            },
-            "hands": hands,
-            "throws": juggle.plans(),
-            "collision": {
-                "ball_radius_m": radius,
-                "closest": closest,
-                "touching": touching,
-            },
-        });
-        outln!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(());
     }
-    print_analysis(&an)?;
+    print_analysis(&report.analysis)?;
+    let (t, sh) = (&report.timing, &report.shannon);
     outln!(
         "timing          beat {} s, dwell {} s (ratio {}), vacant {} s",
-        sig(timing.beat_s, 6),
-        sig(timing.dwell_s, 6),
-        sig(timing.dwell_ratio, 4),
-        sig(timing.vacant_s, 6)
+        sig(t.beat_s, 6),
+        sig(t.dwell_s, 6),
+        sig(t.dwell_ratio, 4),
+        sig(t.vacant_s, 6)
     );
-    if uniform {
+    if sh.uniform {
         outln!(
             "Shannon         (F + D)·H = {} s, (V + D)·N = {} s: {}",
-            sig(sh_l, 8),
-            sig(sh_r, 8),
-            if (sh_l - sh_r).abs() <= 1e-12 * sh_r.max(1.0) {
-                "holds"
-            } else {
-                "FAILS"
-            }
+            sig(sh.lhs_f_plus_d_times_h, 8),
+            sig(sh.rhs_v_plus_d_times_n, 8),
+            if sh.holds { "holds" } else { "FAILS" }
         );
     }
     outln!(
         "hands           throw points {} m apart, catches {} m further out; model {}",
-        hands.separation_m,
-        hands.catch_offset_m,
-        juggle.model().name()
+        report.hands.separation_m(),
+        report.hands.catch_offset_m(),
+        report.model
     );
     outln!("throw  hand  beat  flight s  distance m  speed m/s  angle °   apex m   ideal m/s  ideal °   Δspeed %  Δangle °");
-    let period = an.period;
-    for p in juggle
-        .plans()
+    let period = report.analysis.period;
+    for p in report
+        .throws
         .iter()
         .filter(|p| p.value > 0 && p.beat < period)
     {
@@ -287,24 +220,25 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
             p.angle_correction_deg
         );
     }
-    match closest {
-        Some(c) => {
+    let c = &report.collision;
+    match c.closest {
+        Some(cl) => {
             outln!(
                 "closest         balls {} and {}: {} m apart at t = {} s, at x = {} m, y = {} m (ball radius {} m)",
-                c.balls[0],
-                c.balls[1],
-                sig(c.distance_m, 4),
-                sig(c.t_s, 5),
-                sig(c.x_m, 4),
-                sig(c.y_m, 4),
-                radius
+                cl.balls[0],
+                cl.balls[1],
+                sig(cl.distance_m, 4),
+                sig(cl.t_s, 5),
+                sig(cl.x_m, 4),
+                sig(cl.y_m, 4),
+                c.ball_radius_m
             );
-            if touching {
+            if c.touching {
                 outln!(
                     "warning: balls {} and {} collide in flight (closer than one diameter, {} m)",
-                    c.balls[0],
-                    c.balls[1],
-                    2.0 * radius
+                    cl.balls[0],
+                    cl.balls[1],
+                    2.0 * c.ball_radius_m
                 );
             } else {
                 outln!("collisions      none (closest approach above one diameter)");
@@ -313,20 +247,6 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
         None => outln!("collisions      none (never two balls in flight at once)"),
     }
     Ok(())
-}
-
-/// Parses a pattern and requires it to be valid (the message says why not).
-pub fn valid_pattern(text: &str) -> Result<(Siteswap, Analysis), UserError> {
-    let ss = Siteswap::parse(text)
-        .map_err(|e| UserError(format!("cannot read the pattern '{text}': {e}")))?;
-    let an = ss.analyze();
-    if !an.valid {
-        return Err(UserError(format!(
-            "'{text}' is not a valid pattern: {}",
-            an.reason.clone().unwrap_or_default()
-        )));
-    }
-    Ok((ss, an))
 }
 
 /// The timing and hand flags of `pattern` and `montecarlo`.
@@ -369,31 +289,18 @@ pub struct JuggleFlags {
 }
 
 impl JuggleFlags {
-    /// The validated timing and hand geometry, with the flags named.
+    /// The timing and hand geometry, checked by the library (errors name the flags).
     pub fn timing_and_hands(&self) -> Result<(Timing, Hands), UserError> {
-        let beat = check_flag("--beat", self.beat, self.beat > 0.0, "> 0 s and finite")?;
         let dwell = match (self.dwell_ratio, self.dwell) {
-            (Some(r), _) => Dwell::Ratio(check_flag(
-                "--dwell-ratio",
-                r,
-                (0.0..1.0).contains(&r),
-                "in [0, 1)",
-            )?),
-            (None, Some(d)) => Dwell::Seconds(check_flag(
-                "--dwell",
-                d,
-                d >= 0.0 && d < 2.0 * beat,
-                &format!("in [0, {}) s (2 beats)", 2.0 * beat),
-            )?),
+            (Some(r), _) => Dwell::Ratio(r),
+            (None, Some(d)) => Dwell::Seconds(d),
             (None, None) => Dwell::Seconds(0.0),
         };
-        let timing = Timing::new(beat, dwell)?;
-        let (sep, off) = (self.hand_separation, self.catch_offset);
-        let hands = Hands {
-            separation_m: check_flag("--hand-separation", sep, sep >= 0.0, ">= 0 m and finite")?,
-            catch_offset_m: check_flag("--catch-offset", off, off >= 0.0, ">= 0 m and finite")?,
-            ..Hands::default()
-        };
+        let timing = Timing::new(self.beat, dwell)?;
+        let hands = Hands::builder()
+            .separation_m(self.hand_separation)
+            .catch_offset_m(self.catch_offset)
+            .build()?;
         Ok((timing, hands))
     }
 }

@@ -24,7 +24,7 @@ fn cascade_3_quadratic_drag(bencher: Bencher) {
     let model = Model::Quadratic(QuadraticDrag::new(9.80665, 0.0078).unwrap());
     let timing = Timing::new(0.25, Dwell::Ratio(0.65)).unwrap();
     let juggle = Juggle::new(
-        Siteswap::parse("3").unwrap(),
+        Siteswap::parse("3").unwrap().validate().unwrap(),
         timing,
         Hands::default(),
         model,

@@ -15,7 +15,7 @@ const G: f64 = 9.80665;
 fn juggle(pattern: &str, beat: f64, ratio: f64, model: Model) -> Juggle {
     let timing = Timing::new(beat, Dwell::Ratio(ratio)).unwrap();
     Juggle::new(
-        Siteswap::parse(pattern).unwrap(),
+        Siteswap::parse(pattern).unwrap().validate().unwrap(),
         timing,
         Hands::default(),
         model,

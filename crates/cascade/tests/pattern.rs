@@ -1,10 +1,12 @@
 //! Patterns flown with physics: Shannon's theorem for uniform patterns, launches that
-//! re-fly to their catch points, the collision check, and the paper's cascade ("3"
-//! with no dwell) equal to the rhythm schedule.
+//! re-fly to their catch points, the collision check, the paper's cascade ("3" with no
+//! dwell) equal to the rhythm schedule, any flight model through the trait, the report
+//! and its trajectory CSV, and parameter errors.
 
-use cascade::flight::{FlightModel, Launch, LinearDrag, Model, QuadraticDrag};
+use cascade::flight::{FlightModel, Ideal, Launch, LinearDrag, Model, QuadraticDrag};
+use cascade::param::Param;
 use cascade::pattern::juggle::{Dwell, Hands, Juggle, JuggleError, Timing};
-use cascade::pattern::siteswap::Siteswap;
+use cascade::pattern::siteswap::ValidSiteswap;
 use cascade::rhythm::{Cascade, Rhythm};
 
 const G: f64 = 9.80665;
@@ -25,13 +27,13 @@ fn shannon_holds_for_uniform_patterns() {
                 (l - rr).abs() < 1e-14 * rr.max(1.0),
                 "n={n} r={r}: {l} vs {rr}"
             );
-            assert!((t.dwell_s - 2.0 * r * 0.22).abs() < 1e-16);
-            assert!((t.dwell_s + t.vacant_s - 0.44).abs() < 1e-15);
+            assert!((t.dwell_s() - 2.0 * r * 0.22).abs() < 1e-16);
+            assert!((t.dwell_s() + t.vacant_s() - 0.44).abs() < 1e-15);
         }
     }
     // Juggling Lab's default dwell of 1.3 beats is r = 0.65
     let t = Timing::new(0.25, Dwell::Ratio(0.65)).unwrap();
-    assert!((t.dwell_s - 1.3 * 0.25).abs() < 1e-15);
+    assert!((t.dwell_s() - 1.3 * 0.25).abs() < 1e-15);
 }
 
 /// Every throw's launch re-flies (with the same model) to its catch point in its flight
@@ -39,7 +41,7 @@ fn shannon_holds_for_uniform_patterns() {
 #[test]
 fn launches_refly_to_their_catch_points() {
     let models = [
-        Model::Ideal(cascade::flight::Ideal::new(G).unwrap()),
+        Model::Ideal(Ideal::new(G).unwrap()),
         Model::Linear(LinearDrag::new(G, 0.05).unwrap()),
         quad(),
     ];
@@ -53,7 +55,7 @@ fn launches_refly_to_their_catch_points() {
             ("744", 0.6),
         ] {
             let j = Juggle::new(
-                Siteswap::parse(p).unwrap(),
+                ValidSiteswap::parse(p).unwrap(),
                 Timing::new(0.25, Dwell::Ratio(r)).unwrap(),
                 Hands::default(),
                 model,
@@ -73,7 +75,7 @@ fn launches_refly_to_their_catch_points() {
                     "{p} {}",
                     plan.label
                 );
-                let expect = plan.value as f64 * 0.25 - j.timing().dwell_s;
+                let expect = plan.value as f64 * 0.25 - j.timing().dwell_s();
                 assert!((plan.flight_time_s - expect).abs() < 1e-15);
             }
         }
@@ -86,7 +88,7 @@ fn launches_refly_to_their_catch_points() {
 fn collision_check() {
     let t = Timing::new(0.25, Dwell::Ratio(0.5)).unwrap();
     let j = Juggle::new(
-        Siteswap::parse("[33]").unwrap(),
+        ValidSiteswap::parse("[33]").unwrap(),
         t,
         Hands::default(),
         quad(),
@@ -95,7 +97,13 @@ fn collision_check() {
     let c = j.simulate(2.0, 0.01).unwrap().closest_approach().unwrap();
     assert!(c.distance_m < 1e-12, "{c:?}");
     let t = Timing::new(0.25, Dwell::Ratio(0.65)).unwrap();
-    let j = Juggle::new(Siteswap::parse("3").unwrap(), t, Hands::default(), quad()).unwrap();
+    let j = Juggle::new(
+        ValidSiteswap::parse("3").unwrap(),
+        t,
+        Hands::default(),
+        quad(),
+    )
+    .unwrap();
     let c = j.simulate(3.0, 0.01).unwrap().closest_approach().unwrap();
     assert!(c.distance_m > 0.065, "{c:?}");
 }
@@ -111,7 +119,13 @@ fn simulation_keeps_every_ball() {
         ("51", 3),
     ] {
         let t = Timing::new(0.25, Dwell::Ratio(0.3)).unwrap();
-        let j = Juggle::new(Siteswap::parse(p).unwrap(), t, Hands::default(), quad()).unwrap();
+        let j = Juggle::new(
+            ValidSiteswap::parse(p).unwrap(),
+            t,
+            Hands::default(),
+            quad(),
+        )
+        .unwrap();
         let s = j.simulate(2.0, 0.05).unwrap().samples();
         for k in 0..=40 {
             let at: Vec<_> = s
@@ -129,13 +143,13 @@ fn simulation_keeps_every_ball() {
 fn pattern_3_without_dwell_equals_the_schedule() {
     let beat = 0.3;
     let model = quad();
-    let hands = Hands {
-        separation_m: 0.4,
-        catch_offset_m: 0.0,
-        ..Hands::default()
-    };
+    let hands = Hands::builder()
+        .separation_m(0.4)
+        .catch_offset_m(0.0)
+        .build()
+        .unwrap();
     let j = Juggle::new(
-        Siteswap::parse("3").unwrap(),
+        ValidSiteswap::parse("3").unwrap(),
         Timing::new(beat, Dwell::Seconds(0.0)).unwrap(),
         hands,
         model,
@@ -176,17 +190,75 @@ fn pattern_3_without_dwell_equals_the_schedule() {
     }
 }
 
+/// Every bad value is a parameter error naming its parameter (and the range computed
+/// from the beat for a dwell in seconds: [0, 2b)), and a dwell as long as a throw's whole
+/// span is rejected by the plan: a 1 lasts 1·b = 0.25 s, the dwell is 2·0.65·0.25 =
+/// 0.325 s, so F = -0.075 s.
 #[test]
 fn bad_parameters_are_errors() {
-    assert!(Timing::new(0.0, Dwell::Ratio(0.5)).is_err());
-    assert!(Timing::new(0.25, Dwell::Ratio(1.0)).is_err());
-    assert!(Timing::new(0.25, Dwell::Seconds(0.5)).is_err());
-    let t = Timing::new(0.25, Dwell::Ratio(0.65)).unwrap();
-    let e = Juggle::new(Siteswap::parse("531").unwrap(), t, Hands::default(), quad()).unwrap_err();
-    assert!(
-        matches!(e, JuggleError::DwellTooLong { value: 1, .. }),
-        "{e}"
+    let param = |e: cascade::param::ParamError| e.parameter;
+    assert_eq!(
+        param(Timing::new(0.0, Dwell::Ratio(0.5)).unwrap_err()),
+        Param::Beat
     );
-    let e = Juggle::new(Siteswap::parse("432").unwrap(), t, Hands::default(), quad()).unwrap_err();
-    assert!(e.to_string().contains("not a valid pattern"));
+    assert_eq!(
+        param(Timing::new(0.25, Dwell::Ratio(1.0)).unwrap_err()),
+        Param::DwellRatio
+    );
+    let e = Timing::new(0.25, Dwell::Seconds(0.5)).unwrap_err();
+    assert_eq!((e.parameter, e.range.max), (Param::Dwell, 0.5));
+    assert_eq!(
+        e.to_string(),
+        "dwell must be in [0, 0.5) s (2 beats), got 0.5"
+    );
+    assert_eq!(
+        param(Hands::builder().separation_m(f64::NAN).build().unwrap_err()),
+        Param::HandSeparation
+    );
+    assert_eq!(
+        param(Hands::builder().catch_offset_m(-0.1).build().unwrap_err()),
+        Param::CatchOffset
+    );
+    assert_eq!(
+        param(Hands::builder().scoop_depth_m(-1.0).build().unwrap_err()),
+        Param::ScoopDepth
+    );
+    let t = Timing::new(0.25, Dwell::Ratio(0.65)).unwrap();
+    let e = Juggle::new(
+        ValidSiteswap::parse("531").unwrap(),
+        t,
+        Hands::default(),
+        quad(),
+    )
+    .unwrap_err();
+    match e {
+        JuggleError::DwellTooLong { value, dwell_s, .. } => {
+            assert_eq!(value, 1);
+            assert!((dwell_s - 0.325).abs() < 1e-15);
+        }
+        e => panic!("{e}"),
+    }
+    let j = Juggle::new(
+        ValidSiteswap::parse("3").unwrap(),
+        t,
+        Hands::default(),
+        quad(),
+    )
+    .unwrap();
+    let e = j.simulate(0.0, 0.01).unwrap_err();
+    assert!(matches!(e, JuggleError::Param(p) if p.parameter == Param::Duration));
+    let e = j.report().sample_step_s(-1.0).run().unwrap_err();
+    assert!(matches!(e, JuggleError::Param(p) if p.parameter == Param::SampleStep));
+    let e = j.report().periods(0.0).run().unwrap_err();
+    assert!(matches!(e, JuggleError::Param(p) if p.parameter == Param::Periods));
+    let e = j.report().ball_radius_m(0.0).run().unwrap_err();
+    assert!(matches!(e, JuggleError::Param(p) if p.parameter == Param::BallRadius));
+    // 1e5 periods of one hand period (2 beats of 0.25 s) = 5e4 s at 1e-3 s: 5e7 samples
+    let e = j
+        .report()
+        .periods(1e5)
+        .sample_step_s(1e-3)
+        .run()
+        .unwrap_err();
+    assert!(matches!(e, JuggleError::TooManySamples { .. }), "{e}");
 }

@@ -60,7 +60,7 @@
 //! use cascade::pattern::siteswap::Siteswap;
 //! let model = Model::Ideal(Ideal::new(9.81).unwrap());
 //! let timing = Timing::new(0.25, Dwell::Ratio(0.5)).unwrap();
-//! let juggle = Juggle::new(Siteswap::parse("3").unwrap(), timing, Hands::default(), model).unwrap();
+//! let juggle = Juggle::new(Siteswap::parse("3").unwrap().validate().unwrap(), timing, Hands::default(), model).unwrap();
 //! let noise = Noise { sigma_time_s: 0.02, ..Noise::default() };
 //! let mc = MonteCarlo::new(&juggle, noise, Criteria::default(), 100, 1).unwrap();
 //! let totals = mc.run(0..200, None);
@@ -400,8 +400,8 @@ impl MonteCarlo {
         events.sort_by_key(|e| (e.beat, e.hand));
         let mc = Self {
             model,
-            beat_s: juggle.timing().beat_s,
-            dwell_s: juggle.timing().dwell_s,
+            beat_s: juggle.timing().beat_s(),
+            dwell_s: juggle.timing().dwell_s(),
             hand_period: juggle.siteswap().hand_period(),
             max_value: planned.iter().map(|p| p.value as u64).max().unwrap_or(1),
             planned,

@@ -16,34 +16,50 @@
 //! that (time and distance), with the chosen flight model (`crate::design`). In the hand
 //! the ball moves from the catch point to the throw point along a smooth scoop below
 //! release height.
+//!
+//! Every input is validated once, where it is made: [`Timing::new`] and
+//! [`Hands::builder`] return [`ParamError`]s naming the parameter, and [`Juggle::new`]
+//! takes a [`ValidSiteswap`], so an invalid pattern cannot reach the physics. The flight
+//! model is any [`FlightModel`] (the run-time [`Model`] by default).
+//!
+//! ```
+//! use cascade::flight::Ideal;
+//! use cascade::pattern::juggle::{Dwell, Hands, Juggle, Timing};
+//! use cascade::pattern::siteswap::ValidSiteswap;
+//! // dwell D = 2·r·b = 2·0.5·0.25 s = 0.25 s
+//! let timing = Timing::new(0.25, Dwell::Ratio(0.5)).unwrap();
+//! assert_eq!(timing.dwell_s(), 0.25);
+//! // throw points at x = ∓0.2 m, catches 0.1 m further out (the default offset)
+//! let hands = Hands::builder().separation_m(0.4).build().unwrap();
+//! let model = Ideal::new(9.81).unwrap();
+//! let juggle = Juggle::new(ValidSiteswap::parse("3").unwrap(), timing, hands, model).unwrap();
+//! // a 3 flies 3·0.25 - 0.25 = 0.5 s, from hand 0's throw point (-0.2 m) to hand 1's
+//! // catch point (+0.3 m); without drag v0x = 0.5 m / 0.5 s and v0y = g·T/2
+//! let plan = &juggle.plans()[0];
+//! assert_eq!((plan.hand, plan.catch_hand), (0, 1));
+//! assert!((plan.flight_time_s - 0.5).abs() < 1e-15);
+//! assert!((plan.distance_m - 0.5).abs() < 1e-15);
+//! let launch = juggle.launch_of(plan).unwrap();
+//! assert!((launch.vx_m_s() - 1.0).abs() < 1e-12 && (launch.vy_m_s() - 9.81 / 4.0).abs() < 1e-12);
+//! // bad values are parameter errors
+//! assert!(Timing::new(0.25, Dwell::Ratio(1.0)).is_err());
+//! assert!(Hands::builder().catch_offset_m(-0.1).build().is_err());
+//! ```
 
-use super::siteswap::{PlacedThrow, Siteswap};
+use super::siteswap::ValidSiteswap;
 use crate::design::{launch_for_time_and_distance, DesignError};
 use crate::flight::{FlightModel, Ideal, Launch, Model};
+use crate::param::{Param, ParamError, Range};
 use serde::Serialize;
+use std::io::Write;
 use thiserror::Error;
 
 /// Why a pattern cannot be juggled with these parameters.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum JuggleError {
     /// A parameter is out of range.
-    #[error("{name} must be {range}, got {value}")]
-    InvalidParameter {
-        /// The parameter.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// The valid range.
-        range: String,
-    },
-    /// The pattern is not a valid siteswap.
-    #[error("'{pattern}' is not a valid pattern: {reason}")]
-    InvalidPattern {
-        /// The pattern.
-        pattern: String,
-        /// Why.
-        reason: String,
-    },
+    #[error("{0}")]
+    Param(#[from] ParamError),
     /// A throw's flight time is not positive with this dwell.
     #[error("a {value} throw lasts {value}·{beat_s} s = {span_s} s, not longer than the dwell {dwell_s} s: lower the dwell below {span_s} s (dwell ratio below {max_ratio})")]
     DwellTooLong {
@@ -58,7 +74,7 @@ pub enum JuggleError {
         /// Largest dwell ratio that works.
         max_ratio: f64,
     },
-    /// No launch reaches a throw's catch point.
+    /// No launch reaches a throw's catch point (or the model cannot fly it).
     #[error("throw {value} from hand {hand}: {source}")]
     Design {
         /// Throw value.
@@ -67,6 +83,15 @@ pub enum JuggleError {
         hand: u8,
         /// The design failure.
         source: DesignError,
+    },
+    /// A report's periods and sample step ask for more than
+    /// [`MAX_SAMPLES`](super::report::MAX_SAMPLES) samples.
+    #[error("{periods} periods sampled every {sample_step_s} s make more than 10 000 000 samples")]
+    TooManySamples {
+        /// Hand periods asked for.
+        periods: f64,
+        /// Sample step, s.
+        sample_step_s: f64,
     },
 }
 
@@ -79,51 +104,26 @@ pub enum Dwell {
     Ratio(f64),
 }
 
-/// Beat and dwell.
+/// Beat and dwell, validated: b > 0, 0 ≤ D < 2b.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Timing {
-    /// Beat b, s.
-    pub beat_s: f64,
-    /// Dwell D, s.
-    pub dwell_s: f64,
-    /// Vacant time V = 2b - D, s.
-    pub vacant_s: f64,
-    /// Dwell ratio r = D/(D + V).
-    pub dwell_ratio: f64,
+    beat_s: f64,
+    dwell_s: f64,
+    vacant_s: f64,
+    dwell_ratio: f64,
 }
 
 impl Timing {
-    /// Beat > 0 s and a dwell.
-    pub fn new(beat_s: f64, dwell: Dwell) -> Result<Self, JuggleError> {
-        if !(beat_s.is_finite() && beat_s > 0.0) {
-            return Err(JuggleError::InvalidParameter {
-                name: "beat (s)",
-                value: beat_s,
-                range: "> 0 and finite".into(),
-            });
-        }
+    /// Beat b > 0 s ([`Param::Beat`]) and a dwell: seconds in [0, 2b) ([`Param::Dwell`])
+    /// or a ratio in [0, 1) ([`Param::DwellRatio`]).
+    pub fn new(beat_s: f64, dwell: Dwell) -> Result<Self, ParamError> {
+        let beat_s = Param::Beat.check(beat_s)?;
         let cycle = 2.0 * beat_s;
         let dwell_s = match dwell {
             Dwell::Seconds(d) => {
-                if !(d.is_finite() && (0.0..cycle).contains(&d)) {
-                    return Err(JuggleError::InvalidParameter {
-                        name: "dwell (s)",
-                        value: d,
-                        range: format!("in [0, {cycle}) (less than the hand's cycle of 2 beats)"),
-                    });
-                }
-                d
+                Param::Dwell.check_in(d, Range::new(0.0, true, cycle, false).because("2 beats"))?
             }
-            Dwell::Ratio(r) => {
-                if !(r.is_finite() && (0.0..1.0).contains(&r)) {
-                    return Err(JuggleError::InvalidParameter {
-                        name: "dwell ratio",
-                        value: r,
-                        range: "in [0, 1)".into(),
-                    });
-                }
-                2.0 * r * beat_s
-            }
+            Dwell::Ratio(r) => 2.0 * Param::DwellRatio.check(r)? * beat_s,
         };
         Ok(Self {
             beat_s,
@@ -131,6 +131,26 @@ impl Timing {
             vacant_s: cycle - dwell_s,
             dwell_ratio: dwell_s / cycle,
         })
+    }
+
+    /// Beat b, s: the time between successive throws.
+    pub fn beat_s(&self) -> f64 {
+        self.beat_s
+    }
+
+    /// Dwell D, s: the time a ball rests in a hand.
+    pub fn dwell_s(&self) -> f64 {
+        self.dwell_s
+    }
+
+    /// Vacant time V = 2b - D, s: the time a hand is empty.
+    pub fn vacant_s(&self) -> f64 {
+        self.vacant_s
+    }
+
+    /// Dwell ratio r = D/(D + V).
+    pub fn dwell_ratio(&self) -> f64 {
+        self.dwell_ratio
     }
 
     /// Flight time of a throw of `value` beats: value·b - D, s.
@@ -149,44 +169,53 @@ impl Timing {
     }
 }
 
-/// Where the hands are.
+/// Where the hands are; made by [`Hands::builder`] (or [`Hands::default`]), so every
+/// length is finite and ≥ 0. Fields are in alphabetical order, the order of the JSON keys.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Hands {
-    /// Distance between the two throw points, m (default 0.3).
-    pub separation_m: f64,
-    /// How far outside its throw point each hand catches, m (default 0.1).
-    pub catch_offset_m: f64,
-    /// Depth of the scoop the hand carries a ball through, m (default 0.05).
-    pub scoop_depth_m: f64,
+    catch_offset_m: f64,
+    scoop_depth_m: f64,
+    separation_m: f64,
 }
 
 impl Default for Hands {
+    /// Throw points 0.3 m apart, catches 0.1 m further out, a 0.05 m scoop.
     fn default() -> Self {
         Self {
-            separation_m: 0.3,
-            catch_offset_m: 0.1,
-            scoop_depth_m: 0.05,
+            separation_m: Self::DEFAULT_SEPARATION_M,
+            catch_offset_m: Self::DEFAULT_CATCH_OFFSET_M,
+            scoop_depth_m: Self::DEFAULT_SCOOP_DEPTH_M,
         }
     }
 }
 
 impl Hands {
-    /// Checks the geometry: separation ≥ 0, offset ≥ 0, depth ≥ 0, all finite.
-    pub fn validate(&self) -> Result<(), JuggleError> {
-        for (name, v) in [
-            ("hand separation (m)", self.separation_m),
-            ("catch offset (m)", self.catch_offset_m),
-            ("scoop depth (m)", self.scoop_depth_m),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(JuggleError::InvalidParameter {
-                    name,
-                    value: v,
-                    range: ">= 0 and finite".into(),
-                });
-            }
-        }
-        Ok(())
+    /// Default distance between the two throw points, m.
+    pub const DEFAULT_SEPARATION_M: f64 = 0.3;
+    /// Default distance of each catch point outside its throw point, m.
+    pub const DEFAULT_CATCH_OFFSET_M: f64 = 0.1;
+    /// Default depth of the scoop, m.
+    pub const DEFAULT_SCOOP_DEPTH_M: f64 = 0.05;
+
+    /// A builder starting from the defaults ([`Hands::DEFAULT_SEPARATION_M`],
+    /// [`Hands::DEFAULT_CATCH_OFFSET_M`], [`Hands::DEFAULT_SCOOP_DEPTH_M`]).
+    pub fn builder() -> HandsBuilder {
+        HandsBuilder::default()
+    }
+
+    /// Distance between the two throw points, m.
+    pub fn separation_m(&self) -> f64 {
+        self.separation_m
+    }
+
+    /// How far outside its throw point each hand catches, m.
+    pub fn catch_offset_m(&self) -> f64 {
+        self.catch_offset_m
+    }
+
+    /// Depth of the scoop the hand carries a ball through, m.
+    pub fn scoop_depth_m(&self) -> f64 {
+        self.scoop_depth_m
     }
 
     /// Throw point of a hand, m.
@@ -208,99 +237,140 @@ impl Hands {
     }
 }
 
-/// The launch of one throw of the pattern.
+/// Builds [`Hands`]; values are checked by [`HandsBuilder::build`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[must_use]
+pub struct HandsBuilder {
+    separation_m: f64,
+    catch_offset_m: f64,
+    scoop_depth_m: f64,
+}
+
+impl Default for HandsBuilder {
+    fn default() -> Self {
+        let h = Hands::default();
+        Self {
+            separation_m: h.separation_m,
+            catch_offset_m: h.catch_offset_m,
+            scoop_depth_m: h.scoop_depth_m,
+        }
+    }
+}
+
+impl HandsBuilder {
+    /// Distance between the two throw points, m (≥ 0; default 0.3).
+    pub fn separation_m(mut self, m: f64) -> Self {
+        self.separation_m = m;
+        self
+    }
+
+    /// How far outside its throw point each hand catches, m (≥ 0; default 0.1).
+    pub fn catch_offset_m(mut self, m: f64) -> Self {
+        self.catch_offset_m = m;
+        self
+    }
+
+    /// Depth of the scoop the hand carries a ball through, m (≥ 0; default 0.05).
+    pub fn scoop_depth_m(mut self, m: f64) -> Self {
+        self.scoop_depth_m = m;
+        self
+    }
+
+    /// The hands, or the first value out of range ([`Param::HandSeparation`],
+    /// [`Param::CatchOffset`], [`Param::ScoopDepth`]).
+    pub fn build(self) -> Result<Hands, ParamError> {
+        Ok(Hands {
+            separation_m: Param::HandSeparation.check(self.separation_m)?,
+            catch_offset_m: Param::CatchOffset.check(self.catch_offset_m)?,
+            scoop_depth_m: Param::ScoopDepth.check(self.scoop_depth_m)?,
+        })
+    }
+}
+
+/// The launch of one throw of the pattern. Fields are in alphabetical order, the order
+/// of the JSON keys.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ThrowPlan {
-    /// The throw as written ("5", "4x", …).
-    pub label: String,
-    /// Its value in beats.
-    pub value: u32,
-    /// Beat of the throw within the period.
-    pub beat: u64,
-    /// Throwing hand.
-    pub hand: u8,
-    /// Catching hand.
-    pub catch_hand: u8,
-    /// Flight time F = value·b - D, s.
-    pub flight_time_s: f64,
-    /// Horizontal distance from throw point to catch point (signed: + toward +x), m.
-    pub distance_m: f64,
-    /// Launch speed with the model, m/s.
-    pub speed_m_s: f64,
+    /// Angle correction for drag, degrees.
+    pub angle_correction_deg: f64,
     /// Launch angle above the horizontal, degrees.
     pub angle_deg: f64,
     /// Apex height above release, m.
     pub apex_height_m: f64,
-    /// Launch speed without drag, m/s.
-    pub ideal_speed_m_s: f64,
+    /// Beat of the throw within the hand period.
+    pub beat: u64,
+    /// Catching hand.
+    pub catch_hand: u8,
+    /// Horizontal distance from throw point to catch point (signed: + toward +x), m.
+    pub distance_m: f64,
+    /// Flight time F = value·b - D, s.
+    pub flight_time_s: f64,
+    /// Throwing hand.
+    pub hand: u8,
     /// Launch angle without drag, degrees.
     pub ideal_angle_deg: f64,
-    /// Speed correction for drag, percent.
-    pub speed_correction_percent: f64,
-    /// Angle correction for drag, degrees.
-    pub angle_correction_deg: f64,
+    /// Launch speed without drag, m/s.
+    pub ideal_speed_m_s: f64,
+    /// The throw as written ("5", "4x", …).
+    pub label: String,
     /// Relative residual of the re-flown targets.
     pub residual: f64,
+    /// Speed correction for drag, percent.
+    pub speed_correction_percent: f64,
+    /// Launch speed with the model, m/s.
+    pub speed_m_s: f64,
+    /// Its value in beats.
+    pub value: u32,
     #[serde(skip)]
     launch: Option<Launch>,
 }
 
-/// A pattern ready to fly: its throws' launches.
+/// A valid pattern ready to fly with the flight model `M`: its throws' launches.
 #[derive(Clone, Debug)]
-pub struct Juggle {
-    siteswap: Siteswap,
+pub struct Juggle<M: FlightModel = Model> {
+    siteswap: ValidSiteswap,
     timing: Timing,
     hands: Hands,
-    model: Model,
-    balls: u32,
-    placed: Vec<PlacedThrow>,
+    model: M,
     plans: Vec<ThrowPlan>,
 }
 
-impl Juggle {
-    /// Plans every throw of a valid pattern.
+impl<M: FlightModel> Juggle<M> {
+    /// Plans every throw: its flight time from the timing, and the launch (with `model`,
+    /// and without drag for comparison) from its hand's throw point to the catching
+    /// hand's catch point. Fails when a throw is not longer than the dwell, or no launch
+    /// reaches a catch point.
     pub fn new(
-        siteswap: Siteswap,
+        siteswap: ValidSiteswap,
         timing: Timing,
         hands: Hands,
-        model: Model,
+        model: M,
     ) -> Result<Self, JuggleError> {
-        hands.validate()?;
-        let an = siteswap.analyze();
-        if !an.valid {
-            return Err(JuggleError::InvalidPattern {
-                pattern: siteswap.text.clone(),
-                reason: an.reason.unwrap_or_default(),
-            });
-        }
+        let ideal = Ideal::new(model.gravity_m_s2()).map_err(|e| JuggleError::Design {
+            value: 0,
+            hand: 0,
+            source: e.into(),
+        })?;
         let placed = siteswap.placed_throws();
-        let ideal =
-            Model::Ideal(
-                Ideal::new(model.gravity_m_s2()).map_err(|e| JuggleError::Design {
-                    value: 0,
-                    hand: 0,
-                    source: e.into(),
-                })?,
-            );
         let mut plans = Vec::with_capacity(placed.len());
-        for p in &placed {
+        for p in placed {
             if p.value == 0 {
                 plans.push(ThrowPlan {
-                    label: "0".into(),
-                    value: 0,
-                    beat: p.beat,
-                    hand: p.hand,
-                    catch_hand: p.hand,
-                    flight_time_s: 0.0,
-                    distance_m: 0.0,
-                    speed_m_s: 0.0,
+                    angle_correction_deg: 0.0,
                     angle_deg: 0.0,
                     apex_height_m: 0.0,
-                    ideal_speed_m_s: 0.0,
+                    beat: p.beat,
+                    catch_hand: p.hand,
+                    distance_m: 0.0,
+                    flight_time_s: 0.0,
+                    hand: p.hand,
                     ideal_angle_deg: 0.0,
-                    speed_correction_percent: 0.0,
-                    angle_correction_deg: 0.0,
+                    ideal_speed_m_s: 0.0,
+                    label: "0".into(),
                     residual: 0.0,
+                    speed_correction_percent: 0.0,
+                    speed_m_s: 0.0,
+                    value: 0,
                     launch: None,
                 });
                 continue;
@@ -325,38 +395,36 @@ impl Juggle {
             let d = launch_for_time_and_distance(&model, f, dx.abs()).map_err(err)?;
             let di = launch_for_time_and_distance(&ideal, f, dx.abs()).map_err(err)?;
             plans.push(ThrowPlan {
-                label: label_of(&siteswap, p),
-                value: p.value,
-                beat: p.beat,
-                hand: p.hand,
-                catch_hand: p.land_hand,
-                flight_time_s: f,
-                distance_m: dx,
-                speed_m_s: d.launch.speed_m_s(),
+                angle_correction_deg: d.launch.angle_deg() - di.launch.angle_deg(),
                 angle_deg: d.launch.angle_deg(),
                 apex_height_m: d.flight.apex_height_m,
-                ideal_speed_m_s: di.launch.speed_m_s(),
+                beat: p.beat,
+                catch_hand: p.land_hand,
+                distance_m: dx,
+                flight_time_s: f,
+                hand: p.hand,
                 ideal_angle_deg: di.launch.angle_deg(),
+                ideal_speed_m_s: di.launch.speed_m_s(),
+                label: siteswap.label(p),
+                residual: d.residual,
                 speed_correction_percent: 100.0
                     * (d.launch.speed_m_s() / di.launch.speed_m_s() - 1.0),
-                angle_correction_deg: d.launch.angle_deg() - di.launch.angle_deg(),
-                residual: d.residual,
+                speed_m_s: d.launch.speed_m_s(),
+                value: p.value,
                 launch: Some(d.launch),
             });
         }
         Ok(Self {
-            balls: an.balls.unwrap_or(0),
             siteswap,
             timing,
             hands,
             model,
-            placed,
             plans,
         })
     }
 
     /// The pattern.
-    pub fn siteswap(&self) -> &Siteswap {
+    pub fn siteswap(&self) -> &ValidSiteswap {
         &self.siteswap
     }
 
@@ -372,11 +440,11 @@ impl Juggle {
 
     /// Number of balls.
     pub fn balls(&self) -> u32 {
-        self.balls
+        self.siteswap.balls()
     }
 
     /// The flight model.
-    pub fn model(&self) -> &Model {
+    pub fn model(&self) -> &M {
         &self.model
     }
 
@@ -391,23 +459,17 @@ impl Juggle {
         plan.launch
     }
 
-    /// Flies every ball from t = 0 for `duration_s`, sampling every `dt_s`.
+    /// Flies every ball from t = 0 for `duration_s` (> 0, [`Param::Duration`]), sampling
+    /// every `dt_s` (> 0, [`Param::SampleStep`]).
     pub fn simulate(&self, duration_s: f64, dt_s: f64) -> Result<Simulation, JuggleError> {
-        for (name, v) in [("duration (s)", duration_s), ("sample step (s)", dt_s)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(JuggleError::InvalidParameter {
-                    name,
-                    value: v,
-                    range: "> 0 and finite".into(),
-                });
-            }
-        }
+        let duration_s = Param::Duration.check(duration_s)?;
+        let dt_s = Param::SampleStep.check(dt_s)?;
         let segments = self.segments(duration_s)?;
         Ok(Simulation {
             segments,
             duration_s,
             dt_s,
-            balls: self.balls,
+            balls: self.balls(),
         })
     }
 
@@ -415,12 +477,8 @@ impl Juggle {
     fn segments(&self, duration_s: f64) -> Result<Vec<Segment>, JuggleError> {
         let b = self.timing.beat_s;
         let hp = self.siteswap.hand_period();
-        let max_v = self
-            .placed
-            .iter()
-            .map(|p| p.value as u64)
-            .max()
-            .unwrap_or(0);
+        let placed = self.siteswap.placed_throws();
+        let max_v = placed.iter().map(|p| p.value as u64).max().unwrap_or(0);
         // start early enough that every ball aloft or in hand at t = 0 exists
         let reps_before = max_v.div_ceil(hp) + 1;
         let reps_after = ((duration_s / b).ceil() as u64).div_ceil(hp) + 1;
@@ -435,16 +493,21 @@ impl Juggle {
             .iter()
             .map(|p| match p.launch {
                 Some(l) => FlightTable::new(&self.model, &l, p.flight_time_s)
-                    .map(|t| Some(std::sync::Arc::new(t))),
+                    .map(|t| Some(std::sync::Arc::new(t)))
+                    .map_err(|e| JuggleError::Design {
+                        value: p.value,
+                        hand: p.hand,
+                        source: e.into(),
+                    }),
                 None => Ok(None),
             })
             .collect::<Result<_, _>>()?;
         for rep in 0..(reps_before + reps_after) {
             let base = first_beat + (rep * hp) as i64;
-            for (i, p) in self.placed.iter().enumerate() {
-                if p.value == 0 {
+            for (i, p) in placed.iter().enumerate() {
+                let Some(table) = (p.value != 0).then(|| tables[i].clone()).flatten() else {
                     continue;
-                }
+                };
                 let beat = base + p.beat as i64;
                 let t_throw = beat as f64 * b;
                 if t_throw > duration_s {
@@ -467,7 +530,7 @@ impl Juggle {
                     kind: SegmentKind::Flight {
                         x0: self.hands.throw_x(p.hand),
                         dir: plan.distance_m.signum(),
-                        table: tables[i].clone().expect("a non-zero throw has a flight"),
+                        table,
                     },
                 });
                 // caught at t_catch, held until the throw from the landing slot
@@ -496,16 +559,6 @@ impl Juggle {
     }
 }
 
-fn label_of(ss: &Siteswap, p: &PlacedThrow) -> String {
-    let v = if p.value < 10 {
-        char::from(b'0' + p.value as u8)
-    } else {
-        char::from(b'a' + (p.value - 10) as u8)
-    };
-    let cross = ss.synchronous && p.land_hand != p.hand;
-    format!("{v}{}", if cross { "x" } else { "" })
-}
-
 /// A flight sampled finely for cubic Hermite interpolation (positions and velocities
 /// from the model, accurate to the model's own accuracy over the flight).
 #[derive(Clone, Debug)]
@@ -517,18 +570,17 @@ struct FlightTable {
 impl FlightTable {
     const N: usize = 256;
 
-    fn new(model: &Model, launch: &Launch, flight_time_s: f64) -> Result<Self, JuggleError> {
+    fn new<M: FlightModel + ?Sized>(
+        model: &M,
+        launch: &Launch,
+        flight_time_s: f64,
+    ) -> Result<Self, crate::flight::FlightError> {
         let dt = flight_time_s / Self::N as f64;
         let states = (0..=Self::N)
             .map(|i| {
                 model
                     .state(launch, i as f64 * dt)
                     .map(|s| [s.x_m, s.y_m, s.vx_m_s, s.vy_m_s])
-                    .map_err(|e| JuggleError::Design {
-                        value: 0,
-                        hand: 0,
-                        source: e.into(),
-                    })
             })
             .collect::<Result<_, _>>()?;
         Ok(Self { dt, states })
@@ -611,15 +663,16 @@ pub struct BallSample {
     pub in_flight: bool,
 }
 
-/// The closest approach of two balls in flight.
+/// The closest approach of two balls in flight. Fields are in alphabetical order, the
+/// order of the JSON keys.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Approach {
+    /// The two balls.
+    pub balls: [u32; 2],
     /// Centre-to-centre distance, m.
     pub distance_m: f64,
     /// When, s.
     pub t_s: f64,
-    /// The two balls.
-    pub balls: [u32; 2],
     /// Midpoint between them, m.
     pub x_m: f64,
     /// Midpoint height, m.
@@ -638,30 +691,64 @@ pub struct Simulation {
 impl Simulation {
     /// Samples of every ball at t = 0, dt, 2dt, … ≤ duration, in time then ball order.
     pub fn samples(&self) -> Vec<BallSample> {
-        let n = (self.duration_s / self.dt_s).floor() as u64;
         let mut out = Vec::new();
-        for i in 0..=n {
-            let t = i as f64 * self.dt_s;
-            let mut here: Vec<BallSample> = self
-                .segments
-                .iter()
-                .filter(|s| s.start_s <= t && t < s.end_s)
-                .map(|s| {
-                    let (x, y) = s.position(t);
-                    BallSample {
-                        t_s: t,
-                        ball: s.ball,
-                        x_m: x,
-                        y_m: y,
-                        in_flight: matches!(s.kind, SegmentKind::Flight { .. }),
-                    }
-                })
-                .collect();
-            here.sort_by_key(|s| s.ball);
-            here.dedup_by_key(|s| s.ball);
-            out.extend(here);
+        for t in self.sample_times() {
+            self.samples_at(t, &mut out);
         }
         out
+    }
+
+    /// t = 0, dt, 2dt, … ≤ duration.
+    fn sample_times(&self) -> impl Iterator<Item = f64> + '_ {
+        let n = (self.duration_s / self.dt_s).floor() as u64;
+        (0..=n).map(|i| i as f64 * self.dt_s)
+    }
+
+    /// Appends every ball's sample at `t`, in ball order.
+    fn samples_at(&self, t: f64, out: &mut Vec<BallSample>) {
+        let mut here: Vec<BallSample> = self
+            .segments
+            .iter()
+            .filter(|s| s.start_s <= t && t < s.end_s)
+            .map(|s| {
+                let (x, y) = s.position(t);
+                BallSample {
+                    t_s: t,
+                    ball: s.ball,
+                    x_m: x,
+                    y_m: y,
+                    in_flight: matches!(s.kind, SegmentKind::Flight { .. }),
+                }
+            })
+            .collect();
+        here.sort_by_key(|s| s.ball);
+        here.dedup_by_key(|s| s.ball);
+        out.extend(here);
+    }
+
+    /// Writes the samples as CSV: a header `t_s,ball,x_m,y_m,state`, then one row per
+    /// sample in time then ball order, numbers in their shortest round-trip form (ryu),
+    /// state `in_flight` or `in_hand`. Streams: memory does not grow with the duration.
+    pub fn write_csv<W: Write>(&self, mut w: W) -> std::io::Result<()> {
+        let (mut bt, mut bx, mut by) = (ryu::Buffer::new(), ryu::Buffer::new(), ryu::Buffer::new());
+        writeln!(w, "t_s,ball,x_m,y_m,state")?;
+        let mut here = Vec::new();
+        for t in self.sample_times() {
+            here.clear();
+            self.samples_at(t, &mut here);
+            for s in &here {
+                writeln!(
+                    w,
+                    "{},{},{},{},{}",
+                    bt.format(s.t_s),
+                    s.ball,
+                    bx.format(s.x_m),
+                    by.format(s.y_m),
+                    if s.in_flight { "in_flight" } else { "in_hand" }
+                )?;
+            }
+        }
+        Ok(())
     }
 
     /// Number of balls.

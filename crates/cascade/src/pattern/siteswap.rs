@@ -16,19 +16,117 @@
 //! a permutation of 0..p-1. Then the number of balls is the average throw value
 //! (sum of all values / period in beats).
 //!
+//! Validity is a type: [`Siteswap::validate`] returns a [`ValidSiteswap`] (balls,
+//! states, orbits; the only input pattern physics takes, see
+//! [`Juggle`](super::juggle::Juggle)) or an [`InvalidSiteswap`] that says why not, in
+//! fields a caller can match on (the beat and throws of a collision, the sum of a
+//! fractional average, ...) and in words (its `Display`). A [`ParseError`] has a
+//! [`ParseErrorKind`] and a position. [`Analysis`] is the whole notation-level report
+//! (the `cascade siteswap --json` document), made from either result.
+//!
+//! ```
+//! use cascade::pattern::siteswap::{
+//!     InvalidSiteswap, ParseErrorKind, Siteswap, Throw, ThrowAt, ValidSiteswap,
+//! };
+//! let ss = ValidSiteswap::parse("531").unwrap();
+//! assert_eq!((ss.balls(), ss.period()), (3, 3));
+//! assert_eq!(ss.states(), ["11100", "11001", "10110"]);
+//! assert!(ss.is_ground_state() && ss.is_prime());
+//!
+//! // 4, 3 and 2 thrown at beats 0, 1, 2 all land at beat 4 = beat 1 of the next period
+//! let e = Siteswap::parse("432").unwrap().validate().unwrap_err();
+//! let InvalidSiteswap::Collision { beat, throws, thrown, .. } = &e else { panic!("{e}") };
+//! assert_eq!((*beat, throws.len(), *thrown), (1, 3, 1));
+//! assert_eq!(throws[0], ThrowAt { throw: Throw { value: 4, cross: false }, beat: 0 });
+//! assert_eq!(
+//!     e.to_string(),
+//!     "collision: 4 at beat 0, 3 at beat 1 and 2 at beat 2 land together on beat 1, which throws only 1"
+//! );
+//!
+//! let e = Siteswap::parse("[43").unwrap_err();
+//! assert_eq!((e.kind, e.position), (ParseErrorKind::UnclosedMultiplex, 4));
+//! assert_eq!(e.to_string(), "unbalanced '[': missing ']' at position 4");
+//! ```
+//!
 //! Sources: Buhler, Eisenbud, Graham & Wright, "Juggling drops and descents", Amer.
 //! Math. Monthly 101 (1994); the Juggling Lab notation guide (jugglinglab.org).
 
 use serde::Serialize;
+use std::fmt;
 use thiserror::Error;
 
-/// Why a pattern cannot be read.
-#[derive(Clone, Debug, Error, PartialEq, Eq)]
-#[error("{message} at position {position}")]
+/// What is wrong with a pattern's text; its `Display` is the message without the
+/// position.
+#[derive(Clone, Copy, Debug, Error, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ParseErrorKind {
+    /// Nothing but white space.
+    #[error("empty pattern")]
+    Empty,
+    /// The text ends where a throw was expected.
+    #[error("unexpected end of pattern")]
+    UnexpectedEnd,
+    /// `[]`.
+    #[error("empty multiplex '[]'")]
+    EmptyMultiplex,
+    /// `[` inside a multiplex.
+    #[error("a multiplex cannot contain another '['")]
+    NestedMultiplex,
+    /// A `[` that is never closed.
+    #[error("unbalanced '[': missing ']'")]
+    UnclosedMultiplex,
+    /// A `]` with no `[` before it.
+    #[error("unbalanced ']'")]
+    UnopenedMultiplex,
+    /// A `)` with no `(` before it.
+    #[error("unbalanced ')'")]
+    UnopenedPair,
+    /// An `x` with no throw value before it.
+    #[error("'x' must follow a throw value")]
+    CrossWithoutValue,
+    /// A character that is no part of the notation.
+    #[error("unknown character '{0}' (throws are 0-9 and a-z)")]
+    UnknownCharacter(char),
+    /// An `x` in an asynchronous pattern.
+    #[error("'x' (crossing) is only used inside synchronous pairs")]
+    CrossOutsidePair,
+    /// A synchronous pair after asynchronous throws.
+    #[error("a pattern cannot mix asynchronous throws and synchronous pairs")]
+    PairAfterAsync,
+    /// An asynchronous throw after synchronous pairs.
+    #[error("a pattern cannot mix synchronous pairs and asynchronous throws")]
+    AsyncAfterPair,
+    /// A pair whose text ends before its `,`.
+    #[error("unbalanced '(': missing ','")]
+    PairMissingComma,
+    /// A pair whose left hand is followed by something other than `,`.
+    #[error("expected ',' between the two hands of a pair, found '{0}'")]
+    PairExpectedComma(char),
+    /// A pair whose text ends before its `)`.
+    #[error("unbalanced '(': missing ')'")]
+    UnclosedPair,
+    /// A pair whose right hand is followed by something other than `)`.
+    #[error("expected ')' to close the pair, found '{0}'")]
+    PairExpectedClose(char),
+    /// Something after the `*`.
+    #[error("'*' must be the last character")]
+    StarNotLast,
+    /// A `*` after asynchronous throws (or at the start).
+    #[error("'*' only follows synchronous pairs")]
+    StarWithoutPairs,
+    /// A `,` outside a pair.
+    #[error("',' only separates the two hands inside '( , )'")]
+    StrayComma,
+}
+
+/// Why a pattern cannot be read: what, and where.
+#[derive(Clone, Copy, Debug, Error, PartialEq, Eq)]
+#[error("{kind} at position {position}")]
 pub struct ParseError {
     /// What is wrong.
-    pub message: String,
-    /// 1-based character position.
+    pub kind: ParseErrorKind,
+    /// 1-based character position (white space counted; one past the end when the text
+    /// ends too early).
     pub position: usize,
 }
 
@@ -41,6 +139,18 @@ pub struct Throw {
     pub cross: bool,
 }
 
+impl fmt::Display for Throw {
+    /// As written: "5", "b", "4x".
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}{}",
+            digit_char(self.value),
+            if self.cross { "x" } else { "" }
+        )
+    }
+}
+
 /// What happens at one beat: the throws from one hand (async) or from both (sync).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Beat {
@@ -50,15 +160,13 @@ pub enum Beat {
     Sync(Vec<Throw>, Vec<Throw>),
 }
 
-/// A parsed pattern, with `*` already expanded.
+/// A parsed pattern, with `*` already expanded. It may still be impossible to juggle:
+/// [`Siteswap::validate`] says.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Siteswap {
-    /// The text as given.
-    pub text: String,
-    /// The beats in order.
-    pub beats: Vec<Beat>,
-    /// Whether the pattern is synchronous.
-    pub synchronous: bool,
+    text: String,
+    beats: Vec<Beat>,
+    synchronous: bool,
 }
 
 /// A throw placed in time: beat, hand, value and where it lands.
@@ -66,7 +174,7 @@ pub struct Siteswap {
 pub struct PlacedThrow {
     /// Beat of the throw, 0-based within the (hand-closed) period.
     pub beat: u64,
-    /// Throwing hand, 0 or 1.
+    /// Throwing hand, 0 or 1 (0 is the left of a synchronous pair).
     pub hand: u8,
     /// The throw's value in beats.
     pub value: u32,
@@ -75,54 +183,253 @@ pub struct PlacedThrow {
     /// Catching hand.
     pub land_hand: u8,
     /// Index of the throw in the pattern as written (for async: the beat index; for
-    /// sync: 2·pair + hand), and its position inside a multiplex.
+    /// sync: 2·pair + hand).
     pub index: usize,
     /// Index inside a multiplex (0 for a single throw).
     pub sub: usize,
 }
 
-/// The analysis of a pattern.
+/// A throw as written and the beat (within the period) it is made at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct ThrowAt {
+    /// The throw.
+    pub throw: Throw,
+    /// Its beat, 0-based within the period as written.
+    pub beat: u64,
+}
+
+impl fmt::Display for ThrowAt {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} at beat {}", self.throw, self.beat)
+    }
+}
+
+/// Why a well-formed pattern cannot be juggled. The checks run in this order and the
+/// first failure is reported: odd synchronous throws, the average, then the landings
+/// beat by beat (collisions first). `Display` gives the reason in words.
+///
+/// Beats are 0-based within the period as written; `hand` is the catching hand of a
+/// synchronous pattern (asynchronously the beat decides the hand, and it is `None`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum InvalidSiteswap {
+    /// A synchronous throw of odd value (it would land between two pairs).
+    OddSynchronousThrow {
+        /// Index of the pair in the pattern (0-based; the message counts from 1).
+        pair: usize,
+        /// 0 for the left throw of the pair, 1 for the right.
+        hand: u8,
+        /// The throw.
+        throw: Throw,
+    },
+    /// The throws add up to a sum that the period does not divide, so no number of
+    /// balls fits.
+    FractionalAverage {
+        /// Sum of all throw values.
+        sum: u64,
+        /// Period in beats.
+        period: u64,
+    },
+    /// Two or more balls land together where fewer are thrown.
+    Collision {
+        /// The beat they land on.
+        beat: u64,
+        /// The catching hand (synchronous patterns).
+        hand: Option<u8>,
+        /// The throws that land there, in time order.
+        throws: Vec<ThrowAt>,
+        /// How many balls that beat throws.
+        thrown: u32,
+    },
+    /// A beat throws more balls than land there (a multiplex with too few balls
+    /// arriving).
+    TooFewLandings {
+        /// The beat.
+        beat: u64,
+        /// The hand (synchronous patterns).
+        hand: Option<u8>,
+        /// Balls thrown there.
+        thrown: u32,
+        /// Balls landing there.
+        landing: u32,
+    },
+    /// A ball lands where fewer are thrown (with no second ball landing beside it).
+    TooManyLandings {
+        /// The beat.
+        beat: u64,
+        /// The hand (synchronous patterns).
+        hand: Option<u8>,
+        /// Balls thrown there.
+        thrown: u32,
+        /// Balls landing there.
+        landing: u32,
+    },
+}
+
+/// "beat 3" or, synchronously, "beat 3 in hand 1".
+struct Slot(u64, Option<u8>);
+
+impl fmt::Display for Slot {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "beat {}", self.0)?;
+        match self.1 {
+            Some(h) => write!(f, " in hand {h}"),
+            None => Ok(()),
+        }
+    }
+}
+
+impl fmt::Display for InvalidSiteswap {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::OddSynchronousThrow { pair, hand, throw } => write!(
+                f,
+                "odd throw {throw} in synchronous pair {} ({} hand): synchronous throws must be even",
+                pair + 1,
+                if *hand == 0 { "left" } else { "right" }
+            ),
+            Self::FractionalAverage { sum, period } => write!(
+                f,
+                "the average throw {sum}/{period} = {} is not a whole number, so no number of balls fits",
+                trim_float(*sum as f64 / *period as f64)
+            ),
+            Self::Collision {
+                beat,
+                hand,
+                throws,
+                thrown,
+            } => {
+                let from: Vec<String> = throws.iter().map(ThrowAt::to_string).collect();
+                write!(
+                    f,
+                    "collision: {} land together on {}, which throws ",
+                    join_and(&from),
+                    Slot(*beat, *hand)
+                )?;
+                if *thrown == 0 {
+                    f.write_str("nothing")
+                } else {
+                    write!(f, "only {thrown}")
+                }
+            }
+            Self::TooFewLandings {
+                beat,
+                hand,
+                thrown,
+                landing,
+            } => write!(
+                f,
+                "{} throws {thrown} but only {landing} lands there",
+                Slot(*beat, *hand)
+            ),
+            Self::TooManyLandings {
+                beat,
+                hand,
+                thrown,
+                landing,
+            } => write!(
+                f,
+                "{landing} balls land on {}, which throws only {thrown}",
+                Slot(*beat, *hand)
+            ),
+        }
+    }
+}
+
+impl std::error::Error for InvalidSiteswap {}
+
+/// A pattern given as text that cannot be juggled: unreadable, or read but invalid.
+#[derive(Clone, Debug, Error, PartialEq, Eq)]
+pub enum PatternError {
+    /// The text is not siteswap notation.
+    #[error("cannot read the pattern '{pattern}': {source}")]
+    Unreadable {
+        /// The text.
+        pattern: String,
+        /// Why and where.
+        source: ParseError,
+    },
+    /// The pattern reads but cannot be juggled.
+    #[error("'{pattern}' is not a valid pattern: {source}")]
+    Invalid {
+        /// The text.
+        pattern: String,
+        /// Why.
+        source: InvalidSiteswap,
+    },
+}
+
+/// A pattern that can be juggled, with its number of balls and its throws placed in
+/// time. Only [`Siteswap::validate`] (and [`ValidSiteswap::parse`]) make one, so holding
+/// one proves the pattern valid.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ValidSiteswap {
+    siteswap: Siteswap,
+    balls: u32,
+    placed: Vec<PlacedThrow>,
+}
+
+/// The analysis of a pattern (the `cascade siteswap --json` document). Fields are in
+/// alphabetical order, the order of the JSON keys.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Analysis {
-    /// The pattern as given.
-    pub pattern: String,
-    /// Whether it can be juggled.
-    pub valid: bool,
-    /// Why not, when invalid.
-    pub reason: Option<String>,
     /// Number of balls (when valid; for an invalid pattern with a whole average, that average).
     pub balls: Option<u32>,
-    /// Period in beats as written (sync pairs count two beats; `*` doubles).
-    pub period: u64,
-    /// The shortest period that repeats the throws (e.g. 2 for "5151").
-    pub minimal_period: u64,
-    /// Synchronous notation.
-    pub synchronous: bool,
-    /// Contains a multiplex.
-    pub multiplex: bool,
-    /// Largest throw value.
-    pub max_throw: u32,
-    /// The states it passes through, one per throwing beat, in order (valid only).
-    pub states: Vec<String>,
-    /// The ground state for this number of balls.
+    /// The ground state for this number of balls (valid only).
     pub ground: Option<String>,
     /// Passes through the ground state.
     pub ground_state: bool,
-    /// Visits no state twice within its period.
-    pub prime: bool,
+    /// Largest throw value.
+    pub max_throw: u32,
+    /// The shortest period that repeats the throws (e.g. 2 for "5151").
+    pub minimal_period: u64,
+    /// Contains a multiplex.
+    pub multiplex: bool,
     /// The orbits: sets of throws that the same balls follow (values in pattern order).
     pub orbits: Vec<Orbit>,
+    /// The pattern as given.
+    pub pattern: String,
+    /// Period in beats as written (sync pairs count two beats; `*` doubles).
+    pub period: u64,
+    /// Visits no state twice within its period.
+    pub prime: bool,
+    /// Why not, when invalid (the [`InvalidSiteswap`] in words).
+    pub reason: Option<String>,
+    /// The states it passes through, one per throwing beat, in order (valid only).
+    pub states: Vec<String>,
+    /// Synchronous notation.
+    pub synchronous: bool,
+    /// Whether it can be juggled.
+    pub valid: bool,
 }
 
-/// One orbit.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// One orbit. Fields are in alphabetical order, the order of the JSON keys.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Orbit {
-    /// The throws of the orbit, as written (e.g. "5", "1", "4x").
-    pub throws: Vec<String>,
-    /// The beats (within the period) of those throws.
-    pub beats: Vec<u64>,
     /// Balls on it.
     pub balls: u32,
+    /// The beats (within the period) of those throws.
+    pub beats: Vec<u64>,
+    /// The throws of the orbit, as written (e.g. "5", "1", "4x").
+    pub throws: Vec<String>,
+}
+
+/// The states of a valid pattern and what follows from them.
+struct States {
+    texts: Vec<String>,
+    ground: String,
+    ground_state: bool,
+    prime: bool,
+}
+
+/// A throw value or a ball count as one character: 0-9, then a, b, … (as far as
+/// Unicode goes; '?' beyond).
+fn digit_char(v: u32) -> char {
+    if v < 10 {
+        char::from_digit(v, 10).unwrap_or('?')
+    } else {
+        char::from_u32('a' as u32 + (v - 10)).unwrap_or('?')
+    }
 }
 
 fn digit_value(c: char) -> Option<u32> {
@@ -150,9 +457,9 @@ impl Reader {
             .map(|(i, _)| *i)
             .unwrap_or(self.len + 1)
     }
-    fn err<T>(&self, message: impl Into<String>) -> Result<T, ParseError> {
+    fn err<T>(&self, kind: ParseErrorKind) -> Result<T, ParseError> {
         Err(ParseError {
-            message: message.into(),
+            kind,
             position: self.at(),
         })
     }
@@ -163,6 +470,7 @@ impl Reader {
 
 /// A single throw or a multiplex, with `x` allowed after values when `sync`.
 fn parse_throws(r: &mut Reader, sync: bool) -> Result<Vec<Throw>, ParseError> {
+    use ParseErrorKind as K;
     match r.peek() {
         Some('[') => {
             r.bump();
@@ -171,39 +479,40 @@ fn parse_throws(r: &mut Reader, sync: bool) -> Result<Vec<Throw>, ParseError> {
                 match r.peek() {
                     Some(']') => {
                         if v.is_empty() {
-                            return r.err("empty multiplex '[]'");
+                            return r.err(K::EmptyMultiplex);
                         }
                         r.bump();
                         return Ok(v);
                     }
-                    Some('[') => return r.err("a multiplex cannot contain another '['"),
+                    Some('[') => return r.err(K::NestedMultiplex),
                     Some(_) => v.push(parse_one(r, sync)?),
-                    None => return r.err("unbalanced '[': missing ']'"),
+                    None => return r.err(K::UnclosedMultiplex),
                 }
             }
         }
         Some(_) => Ok(vec![parse_one(r, sync)?]),
-        None => r.err("unexpected end of pattern"),
+        None => r.err(K::UnexpectedEnd),
     }
 }
 
 fn parse_one(r: &mut Reader, sync: bool) -> Result<Throw, ParseError> {
+    use ParseErrorKind as K;
     let Some(c) = r.peek() else {
-        return r.err("unexpected end of pattern");
+        return r.err(K::UnexpectedEnd);
     };
     let Some(value) = digit_value(c) else {
         return match c {
-            ']' => r.err("unbalanced ']'"),
-            ')' => r.err("unbalanced ')'"),
-            'x' | 'X' => r.err("'x' must follow a throw value"),
-            _ => r.err(format!("unknown character '{c}' (throws are 0-9 and a-z)")),
+            ']' => r.err(K::UnopenedMultiplex),
+            ')' => r.err(K::UnopenedPair),
+            'x' | 'X' => r.err(K::CrossWithoutValue),
+            _ => r.err(K::UnknownCharacter(c)),
         };
     };
     r.bump();
     let mut cross = false;
     if matches!(r.peek(), Some('x') | Some('X')) {
         if !sync {
-            return r.err("'x' (crossing) is only used inside synchronous pairs");
+            return r.err(K::CrossOutsidePair);
         }
         cross = true;
         r.bump();
@@ -211,25 +520,10 @@ fn parse_one(r: &mut Reader, sync: bool) -> Result<Throw, ParseError> {
     Ok(Throw { value, cross })
 }
 
-fn display_throws(ts: &[Throw]) -> String {
-    let one = |t: &Throw| {
-        let c = if t.value < 10 {
-            char::from(b'0' + t.value as u8)
-        } else {
-            char::from(b'a' + (t.value - 10) as u8)
-        };
-        format!("{c}{}", if t.cross { "x" } else { "" })
-    };
-    if ts.len() == 1 {
-        one(&ts[0])
-    } else {
-        format!("[{}]", ts.iter().map(one).collect::<String>())
-    }
-}
-
 impl Siteswap {
     /// Parses a pattern.
     pub fn parse(text: &str) -> Result<Siteswap, ParseError> {
+        use ParseErrorKind as K;
         let chars: Vec<(usize, char)> = text
             .chars()
             .enumerate()
@@ -242,59 +536,49 @@ impl Siteswap {
             len: text.chars().count(),
         };
         if r.peek().is_none() {
-            return r.err("empty pattern");
+            return r.err(K::Empty);
         }
         let mut beats = Vec::new();
         let mut sync = None;
         let mut star = false;
         while let Some(c) = r.peek() {
             if star {
-                return r.err("'*' must be the last character");
+                return r.err(K::StarNotLast);
             }
             match c {
                 '(' => {
                     if sync == Some(false) {
-                        return r
-                            .err("a pattern cannot mix asynchronous throws and synchronous pairs");
+                        return r.err(K::PairAfterAsync);
                     }
                     sync = Some(true);
                     r.bump();
                     let left = parse_throws(&mut r, true)?;
-                    if r.peek() != Some(',') {
-                        return match r.peek() {
-                            None => r.err("unbalanced '(': missing ','"),
-                            Some(c) => r.err(format!(
-                                "expected ',' between the two hands of a pair, found '{c}'"
-                            )),
-                        };
+                    match r.peek() {
+                        Some(',') => r.bump(),
+                        None => return r.err(K::PairMissingComma),
+                        Some(c) => return r.err(K::PairExpectedComma(c)),
                     }
-                    r.bump();
                     let right = parse_throws(&mut r, true)?;
-                    if r.peek() != Some(')') {
-                        return match r.peek() {
-                            None => r.err("unbalanced '(': missing ')'"),
-                            Some(c) => {
-                                r.err(format!("expected ')' to close the pair, found '{c}'"))
-                            }
-                        };
+                    match r.peek() {
+                        Some(')') => r.bump(),
+                        None => return r.err(K::UnclosedPair),
+                        Some(c) => return r.err(K::PairExpectedClose(c)),
                     }
-                    r.bump();
                     beats.push(Beat::Sync(left, right));
                 }
                 '*' => {
                     if sync != Some(true) {
-                        return r.err("'*' only follows synchronous pairs");
+                        return r.err(K::StarWithoutPairs);
                     }
                     star = true;
                     r.bump();
                 }
-                ')' => return r.err("unbalanced ')'"),
-                ']' => return r.err("unbalanced ']'"),
-                ',' => return r.err("',' only separates the two hands inside '( , )'"),
+                ')' => return r.err(K::UnopenedPair),
+                ']' => return r.err(K::UnopenedMultiplex),
+                ',' => return r.err(K::StrayComma),
                 _ => {
                     if sync == Some(true) {
-                        return r
-                            .err("a pattern cannot mix synchronous pairs and asynchronous throws");
+                        return r.err(K::AsyncAfterPair);
                     }
                     sync = Some(false);
                     beats.push(Beat::Async(parse_throws(&mut r, false)?));
@@ -318,6 +602,21 @@ impl Siteswap {
         })
     }
 
+    /// The text as given.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The beats in order (`*` expanded).
+    pub fn beats(&self) -> &[Beat] {
+        &self.beats
+    }
+
+    /// Whether the pattern is synchronous.
+    pub fn is_synchronous(&self) -> bool {
+        self.synchronous
+    }
+
     /// Period in beats (a synchronous pair counts two beats).
     pub fn period(&self) -> u64 {
         if self.synchronous {
@@ -336,6 +635,32 @@ impl Siteswap {
         } else {
             p
         }
+    }
+
+    /// Every throw as written, in order.
+    fn throws(&self) -> impl Iterator<Item = &Throw> {
+        self.beats.iter().flat_map(|b| match b {
+            Beat::Async(t) => t.iter().chain(&[]),
+            Beat::Sync(l, r) => l.iter().chain(r),
+        })
+    }
+
+    /// Largest throw value.
+    pub fn max_throw(&self) -> u32 {
+        self.throws().map(|t| t.value).max().unwrap_or(0)
+    }
+
+    /// Whether a hand ever throws several balls at once.
+    pub fn is_multiplex(&self) -> bool {
+        self.beats.iter().any(|b| match b {
+            Beat::Async(t) => t.len() > 1,
+            Beat::Sync(l, r) => l.len() > 1 || r.len() > 1,
+        })
+    }
+
+    /// The sum of all throw values as written.
+    fn throw_sum(&self) -> u64 {
+        self.throws().map(|t| t.value as u64).sum()
     }
 
     /// Every throw over one hand period, in time order.
@@ -387,12 +712,15 @@ impl Siteswap {
         out
     }
 
-    fn throw_label(&self, t: &PlacedThrow) -> String {
-        let ts = match &self.beats[if self.synchronous {
+    /// The throw as written behind a placed throw ("5", "4x"), or None for a placed
+    /// throw that is not from this pattern.
+    pub fn written_throw(&self, t: &PlacedThrow) -> Option<Throw> {
+        let k = if self.synchronous {
             t.index / 2
         } else {
             t.index
-        }] {
+        };
+        let ts = match self.beats.get(k)? {
             Beat::Async(ts) => ts,
             Beat::Sync(l, r) => {
                 if t.index % 2 == 0 {
@@ -402,143 +730,144 @@ impl Siteswap {
                 }
             }
         };
-        display_throws(&[ts[t.sub]])
+        ts.get(t.sub).copied()
     }
 
-    /// The notation-level analysis: validity, balls, period, states, ground state,
-    /// primality and orbits.
-    pub fn analyze(&self) -> Analysis {
-        let period = self.period();
-        let multiplex = self.beats.iter().any(|b| match b {
-            Beat::Async(t) => t.len() > 1,
-            Beat::Sync(l, r) => l.len() > 1 || r.len() > 1,
-        });
-        let all: Vec<Throw> = self
-            .beats
-            .iter()
-            .flat_map(|b| match b {
-                Beat::Async(t) => t.clone(),
-                Beat::Sync(l, r) => l.iter().chain(r).copied().collect(),
-            })
-            .collect();
-        let max_throw = all.iter().map(|t| t.value).max().unwrap_or(0);
-        let sum: u64 = all.iter().map(|t| t.value as u64).sum();
-        let mut an = Analysis {
-            pattern: self.text.clone(),
-            valid: false,
-            reason: None,
-            balls: None,
-            period,
-            minimal_period: self.minimal_period(),
-            synchronous: self.synchronous,
-            multiplex,
-            max_throw,
-            states: Vec::new(),
-            ground: None,
-            ground_state: false,
-            prime: false,
-            orbits: Vec::new(),
-        };
+    fn throw_label(&self, t: &PlacedThrow) -> String {
+        self.written_throw(t)
+            .map(|w| w.to_string())
+            .unwrap_or_default()
+    }
+
+    /// Whether the pattern can be juggled: the valid pattern, or the first reason why
+    /// not (odd synchronous throws, then the average, then the landings beat by beat).
+    pub fn validate(&self) -> Result<ValidSiteswap, InvalidSiteswap> {
         // 1. odd values in synchronous pairs
-        if self.synchronous {
-            for (k, b) in self.beats.iter().enumerate() {
-                if let Beat::Sync(l, r) = b {
-                    for (side, ts) in [("left", l), ("right", r)] {
-                        if let Some(t) = ts.iter().find(|t| t.value % 2 == 1) {
-                            an.reason = Some(format!(
-                                "odd throw {} in synchronous pair {} ({} hand): synchronous throws must be even",
-                                display_throws(&[*t]),
-                                k + 1,
-                                side
-                            ));
-                            return an;
-                        }
+        for (pair, b) in self.beats.iter().enumerate() {
+            if let Beat::Sync(l, r) = b {
+                for (hand, ts) in [(0u8, l), (1u8, r)] {
+                    if let Some(t) = ts.iter().find(|t| t.value % 2 == 1) {
+                        return Err(InvalidSiteswap::OddSynchronousThrow {
+                            pair,
+                            hand,
+                            throw: *t,
+                        });
                     }
                 }
             }
         }
         // 2. the average must be whole
+        let (sum, period) = (self.throw_sum(), self.period());
         if sum % period != 0 {
-            let avg = sum as f64 / period as f64;
-            an.reason = Some(format!(
-                "the average throw {sum}/{period} = {} is not a whole number, so no number of balls fits",
-                trim_float(avg)
-            ));
-            return an;
+            return Err(InvalidSiteswap::FractionalAverage { sum, period });
         }
-        an.balls = Some((sum / period) as u32);
         // 3. landings: every (beat, hand) slot must catch as many balls as it throws
-        let hp = self.hand_period();
         let placed = self.placed_throws();
+        self.check_landings(&placed)?;
+        Ok(ValidSiteswap {
+            siteswap: self.clone(),
+            balls: u32::try_from(sum / period).unwrap_or(u32::MAX),
+            placed,
+        })
+    }
+
+    fn check_landings(&self, placed: &[PlacedThrow]) -> Result<(), InvalidSiteswap> {
+        let hp = self.hand_period();
+        let period = self.period();
         let slots = (hp * 2) as usize;
         let slot = |beat: u64, hand: u8| ((beat % hp) * 2 + hand as u64) as usize;
         let mut thrown = vec![0u32; slots];
         let mut landing: Vec<Vec<&PlacedThrow>> = vec![Vec::new(); slots];
-        for t in &placed {
+        for t in placed {
             if t.value == 0 {
                 continue;
             }
             thrown[slot(t.beat, t.hand)] += 1;
             landing[slot(t.land_beat, t.land_hand)].push(t);
         }
-        let hand_name = |h: usize| if h == 0 { "hand 0" } else { "hand 1" };
+        let at = |s: usize| -> (u64, Option<u8>) {
+            let (beat, hand) = ((s / 2) as u64 % period, (s % 2) as u8);
+            (beat, self.synchronous.then_some(hand))
+        };
         for s in 0..slots {
-            let (beat, hand) = (s / 2, s % 2);
             let arriving = landing[s].len() as u32;
             if arriving > thrown[s] && arriving >= 2 {
-                let from: Vec<String> = landing[s]
-                    .iter()
-                    .map(|t| format!("{} at beat {}", self.throw_label(t), t.beat % period))
-                    .collect();
-                let what = if self.synchronous {
-                    format!("beat {} in {}", beat as u64 % period, hand_name(hand))
-                } else {
-                    format!("beat {}", beat as u64 % period)
-                };
-                an.reason = Some(format!(
-                    "collision: {} land together on {what}, which throws {}",
-                    join_and(&from),
-                    if thrown[s] == 0 {
-                        "nothing".to_string()
-                    } else {
-                        format!("only {}", thrown[s])
-                    }
-                ));
-                return an;
+                let (beat, hand) = at(s);
+                return Err(InvalidSiteswap::Collision {
+                    beat,
+                    hand,
+                    throws: landing[s]
+                        .iter()
+                        .filter_map(|t| {
+                            Some(ThrowAt {
+                                throw: self.written_throw(t)?,
+                                beat: t.beat % period,
+                            })
+                        })
+                        .collect(),
+                    thrown: thrown[s],
+                });
             }
         }
         for s in 0..slots {
             let arriving = landing[s].len() as u32;
             if arriving != thrown[s] {
-                let (beat, hand) = (s / 2, s % 2);
-                let where_ = if self.synchronous {
-                    format!("beat {} in {}", beat as u64 % period, hand_name(hand))
+                let (beat, hand) = at(s);
+                return Err(if arriving < thrown[s] {
+                    InvalidSiteswap::TooFewLandings {
+                        beat,
+                        hand,
+                        thrown: thrown[s],
+                        landing: arriving,
+                    }
                 } else {
-                    format!("beat {}", beat as u64 % period)
-                };
-                an.reason = Some(if arriving < thrown[s] {
-                    format!(
-                        "{where_} throws {} but only {arriving} lands there",
-                        thrown[s]
-                    )
-                } else {
-                    format!(
-                        "{arriving} balls land on {where_}, which throws only {}",
-                        thrown[s]
-                    )
+                    InvalidSiteswap::TooManyLandings {
+                        beat,
+                        hand,
+                        thrown: thrown[s],
+                        landing: arriving,
+                    }
                 });
-                return an;
             }
         }
-        an.valid = true;
-        an.reason = None;
-        let balls = an.balls.unwrap_or(0);
-        self.fill_states(&mut an, &placed, balls);
-        an.orbits = self.orbits(&placed, period);
-        an
+        Ok(())
     }
 
-    fn minimal_period(&self) -> u64 {
+    /// The notation-level analysis: validity (and why not), balls, period, states,
+    /// ground state, primality and orbits; made from [`Siteswap::validate`]'s result.
+    pub fn analyze(&self) -> Analysis {
+        match self.validate() {
+            Ok(v) => v.analysis(),
+            Err(e) => {
+                // the balls an invalid pattern would have, where its average is whole
+                // and was computed (the odd-throw check comes first)
+                let (sum, period) = (self.throw_sum(), self.period());
+                let balls = match e {
+                    InvalidSiteswap::OddSynchronousThrow { .. } => None,
+                    _ => (sum % period == 0).then(|| (sum / period) as u32),
+                };
+                Analysis {
+                    balls,
+                    ground: None,
+                    ground_state: false,
+                    max_throw: self.max_throw(),
+                    minimal_period: self.minimal_period(),
+                    multiplex: self.is_multiplex(),
+                    orbits: Vec::new(),
+                    pattern: self.text.clone(),
+                    period,
+                    prime: false,
+                    reason: Some(e.to_string()),
+                    states: Vec::new(),
+                    synchronous: self.synchronous,
+                    valid: false,
+                }
+            }
+        }
+    }
+
+    /// The shortest period that repeats the throws (e.g. 2 for "5151").
+    pub fn minimal_period(&self) -> u64 {
         let n = self.beats.len();
         for p in 1..=n {
             if n % p == 0 && (0..n).all(|i| self.beats[i] == self.beats[i % p]) {
@@ -551,14 +880,139 @@ impl Siteswap {
         }
         self.period()
     }
+}
+
+impl TryFrom<Siteswap> for ValidSiteswap {
+    type Error = InvalidSiteswap;
+    fn try_from(s: Siteswap) -> Result<Self, InvalidSiteswap> {
+        s.validate()
+    }
+}
+
+impl ValidSiteswap {
+    /// Parses and validates a pattern.
+    pub fn parse(text: &str) -> Result<Self, PatternError> {
+        let ss = Siteswap::parse(text).map_err(|source| PatternError::Unreadable {
+            pattern: text.to_string(),
+            source,
+        })?;
+        ss.validate().map_err(|source| PatternError::Invalid {
+            pattern: text.to_string(),
+            source,
+        })
+    }
+
+    /// The pattern as parsed.
+    pub fn siteswap(&self) -> &Siteswap {
+        &self.siteswap
+    }
+
+    /// The text as given.
+    pub fn text(&self) -> &str {
+        &self.siteswap.text
+    }
+
+    /// Number of balls: the average throw value.
+    pub fn balls(&self) -> u32 {
+        self.balls
+    }
+
+    /// Period in beats (a synchronous pair counts two beats).
+    pub fn period(&self) -> u64 {
+        self.siteswap.period()
+    }
+
+    /// Beats over which the hand assignment repeats too (see [`Siteswap::hand_period`]).
+    pub fn hand_period(&self) -> u64 {
+        self.siteswap.hand_period()
+    }
+
+    /// Whether the pattern is synchronous.
+    pub fn is_synchronous(&self) -> bool {
+        self.siteswap.synchronous
+    }
+
+    /// Whether a hand ever throws several balls at once.
+    pub fn is_multiplex(&self) -> bool {
+        self.siteswap.is_multiplex()
+    }
+
+    /// Largest throw value.
+    pub fn max_throw(&self) -> u32 {
+        self.siteswap.max_throw()
+    }
+
+    /// Every throw over one hand period, in time order.
+    pub fn placed_throws(&self) -> &[PlacedThrow] {
+        &self.placed
+    }
+
+    /// The throw as written ("5", "4x") of one of [`ValidSiteswap::placed_throws`].
+    pub fn label(&self, t: &PlacedThrow) -> String {
+        self.siteswap.throw_label(t)
+    }
+
+    /// Whether Shannon's theorem in its uniform form applies: the pattern is written as
+    /// one throw (or one pair) whose value is the number of balls, no multiplex ("3",
+    /// "(4,4)"). A uniform pattern written out twice ("33") is not recognised.
+    pub fn is_uniform(&self) -> bool {
+        self.max_throw() == self.balls && !self.is_multiplex() && self.siteswap.beats.len() == 1
+    }
+
+    /// The states it passes through, one per throwing beat of the period: how many balls
+    /// land at offsets 0, 1, 2, … (asynchronous "11100"; synchronous "(10,10)", left and
+    /// right at even offsets).
+    pub fn states(&self) -> Vec<String> {
+        self.state_summary().texts
+    }
+
+    /// The ground state for this number of balls (the balls land as early as possible).
+    pub fn ground(&self) -> String {
+        self.state_summary().ground
+    }
+
+    /// Whether the pattern passes through the ground state.
+    pub fn is_ground_state(&self) -> bool {
+        self.state_summary().ground_state
+    }
+
+    /// Whether it visits no state twice within its period.
+    pub fn is_prime(&self) -> bool {
+        self.state_summary().prime
+    }
+
+    /// The whole analysis.
+    pub fn analysis(&self) -> Analysis {
+        let ss = &self.siteswap;
+        let st = self.state_summary();
+        Analysis {
+            balls: Some(self.balls),
+            ground: Some(st.ground),
+            ground_state: st.ground_state,
+            max_throw: ss.max_throw(),
+            minimal_period: ss.minimal_period(),
+            multiplex: ss.is_multiplex(),
+            orbits: self.orbits(),
+            pattern: ss.text.clone(),
+            period: ss.period(),
+            prime: st.prime,
+            reason: None,
+            states: st.texts,
+            synchronous: ss.synchronous,
+            valid: true,
+        }
+    }
 
     /// States at each throwing beat of one period: what lands at offsets 0, 1, 2, …
     /// from throws made before that beat (the periodic pattern extended backwards).
-    fn fill_states(&self, an: &mut Analysis, placed: &[PlacedThrow], balls: u32) {
-        let hp = self.hand_period();
-        let h = an.max_throw.max(1) as u64;
-        let period = self.period();
-        let step = if self.synchronous { 2 } else { 1 };
+    fn state_summary(&self) -> States {
+        let ss = &self.siteswap;
+        let placed = &self.placed;
+        let balls = self.balls;
+        let hp = ss.hand_period();
+        let h = ss.max_throw().max(1) as u64;
+        let period = ss.period();
+        let step = if ss.synchronous { 2 } else { 1 };
         // throws by absolute beat over enough repetitions before
         let reps = h / hp + 2;
         let mut states = Vec::new();
@@ -580,19 +1034,9 @@ impl Siteswap {
             }
             states.push(counts);
         }
-        let fmt_row = |row: &[u32]| -> String {
-            row.iter()
-                .map(|&c| {
-                    if c < 10 {
-                        char::from(b'0' + c as u8)
-                    } else {
-                        char::from(b'a' + (c - 10) as u8)
-                    }
-                })
-                .collect()
-        };
+        let fmt_row = |row: &[u32]| -> String { row.iter().map(|&c| digit_char(c)).collect() };
         let as_text = |counts: &Vec<Vec<u32>>| -> String {
-            if self.synchronous {
+            if ss.synchronous {
                 // only even offsets carry landings in sync patterns
                 let l: Vec<u32> = counts[0].iter().step_by(2).copied().collect();
                 let r: Vec<u32> = counts[1].iter().step_by(2).copied().collect();
@@ -608,7 +1052,7 @@ impl Siteswap {
         // The ground state: the balls land as early as possible, one per slot (async:
         // b ones; sync: the hands alternate). A multiplex pattern can only match it when
         // b fits in the state's width.
-        let ground = if self.synchronous {
+        let ground = if ss.synchronous {
             let width = (h as usize).div_ceil(2).max((balls as usize).div_ceil(2));
             let mut l = vec![0u32; width];
             let mut r = vec![0u32; width];
@@ -634,26 +1078,33 @@ impl Siteswap {
                 .map(|(a, b)| format!("({b},{a})"))
                 .unwrap_or_default()
         };
-        an.ground_state = texts
+        let ground_state = texts
             .iter()
-            .any(|s| *s == ground || (self.synchronous && *s == swapped(&ground)));
-        an.ground = Some(ground);
+            .any(|s| *s == ground || (ss.synchronous && *s == swapped(&ground)));
         let mut seen = std::collections::BTreeSet::new();
-        an.prime = texts.iter().all(|s| seen.insert(s.clone()));
-        an.states = texts;
+        let prime = texts.iter().all(|s| seen.insert(s.clone()));
+        States {
+            texts,
+            ground,
+            ground_state,
+            prime,
+        }
     }
 
     /// Orbits: connected sets of throws, linking each throw to the throws made from the
     /// slot where it lands. The slot is the beat mod the period for asynchronous patterns
     /// (the permutation i ↦ (i + t_i) mod p, hands do not matter), and (beat, hand) for
     /// synchronous ones.
-    fn orbits(&self, placed: &[PlacedThrow], period: u64) -> Vec<Orbit> {
-        let first: Vec<&PlacedThrow> = placed
+    pub fn orbits(&self) -> Vec<Orbit> {
+        let ss = &self.siteswap;
+        let period = ss.period();
+        let first: Vec<&PlacedThrow> = self
+            .placed
             .iter()
             .filter(|t| t.beat < period && t.value != 0)
             .collect();
         let key = |beat: u64, hand: u8| -> (u64, u8) {
-            if self.synchronous {
+            if ss.synchronous {
                 (beat % period, hand)
             } else {
                 (beat % period, 0)
@@ -689,13 +1140,10 @@ impl Siteswap {
         groups
             .into_iter()
             .map(|(_, members)| Orbit {
-                throws: members
-                    .iter()
-                    .map(|&i| self.throw_label(first[i]))
-                    .collect(),
-                beats: members.iter().map(|&i| first[i].beat).collect(),
                 balls: (members.iter().map(|&i| first[i].value as u64).sum::<u64>() / period)
                     as u32,
+                beats: members.iter().map(|&i| first[i].beat).collect(),
+                throws: members.iter().map(|&i| ss.throw_label(first[i])).collect(),
             })
             .collect()
     }
