@@ -1,7 +1,9 @@
 //! Siteswap validity, ball counts, states and orbits against the standard results of
 //! juggling mathematics (Buhler et al. 1994; the Juggling Lab pattern library).
 
-use cascade::pattern::siteswap::{analyze, Siteswap};
+use cascade::pattern::siteswap::{
+    analyze, InvalidSiteswap, ParseErrorKind, PatternError, Siteswap, Throw, ThrowAt, ValidSiteswap,
+};
 use proptest::prelude::*;
 
 fn valid(p: &str) -> u32 {
@@ -91,6 +93,222 @@ fn known_invalid_patterns_say_why() {
             continue;
         }
         assert!(!a.valid, "{p}");
+    }
+}
+
+fn why(p: &str) -> InvalidSiteswap {
+    Siteswap::parse(p)
+        .unwrap_or_else(|e| panic!("{p}: {e}"))
+        .validate()
+        .expect_err(p)
+}
+
+fn t(value: u32) -> Throw {
+    Throw {
+        value,
+        cross: false,
+    }
+}
+
+/// Callers can tell every reason apart by matching, and each carries the numbers that
+/// make it (worked out by hand below); `Display` is the reason `Analysis` reports.
+#[test]
+fn invalid_patterns_are_typed() {
+    // "54": 5 + 4 = 9 over a period of 2 beats, 4.5 is no number of balls
+    assert_eq!(
+        why("54"),
+        InvalidSiteswap::FractionalAverage { sum: 9, period: 2 }
+    );
+    // "4441": 13 / 4 = 3.25
+    assert_eq!(
+        why("4441"),
+        InvalidSiteswap::FractionalAverage { sum: 13, period: 4 }
+    );
+    // "432": the 4 (beat 0), the 3 (beat 1) and the 2 (beat 2) all land at beat 4, which
+    // is beat 1 of the next period, where only one ball (the 3) is thrown
+    assert_eq!(
+        why("432"),
+        InvalidSiteswap::Collision {
+            beat: 1,
+            hand: None,
+            throws: vec![
+                ThrowAt {
+                    throw: t(4),
+                    beat: 0
+                },
+                ThrowAt {
+                    throw: t(3),
+                    beat: 1
+                },
+                ThrowAt {
+                    throw: t(2),
+                    beat: 2
+                },
+            ],
+            thrown: 1,
+        }
+    );
+    // "321": 0+3, 1+2 and 2+1 all land at beat 3 = beat 0
+    assert!(matches!(
+        why("321"),
+        InvalidSiteswap::Collision { beat: 0, hand: None, ref throws, thrown: 1 } if throws.len() == 3
+    ));
+    // "(2x,2)": the left 2x crosses to the right hand at beat 2 (= beat 0 of the next
+    // pair), where the right 2 lands too; the right hand throws one ball there
+    assert_eq!(
+        why("(2x,2)"),
+        InvalidSiteswap::Collision {
+            beat: 0,
+            hand: Some(1),
+            throws: vec![
+                ThrowAt {
+                    throw: Throw {
+                        value: 2,
+                        cross: true
+                    },
+                    beat: 0
+                },
+                ThrowAt {
+                    throw: t(2),
+                    beat: 0
+                },
+            ],
+            thrown: 1,
+        }
+    );
+    // "(3,3)": an odd value in the first pair, left hand first
+    assert_eq!(
+        why("(3,3)"),
+        InvalidSiteswap::OddSynchronousThrow {
+            pair: 0,
+            hand: 0,
+            throw: t(3)
+        }
+    );
+    // "(4,3x)": the right throw of the first pair
+    assert_eq!(
+        why("(4,3x)"),
+        InvalidSiteswap::OddSynchronousThrow {
+            pair: 0,
+            hand: 1,
+            throw: Throw {
+                value: 3,
+                cross: true
+            }
+        }
+    );
+    // "[21]00" (3 / 3 = 1 ball on average): the multiplex throws 2 balls at beat 0, but
+    // nothing lands there (its own 2 and 1 land at beats 2 and 1, the 0s throw nothing):
+    // an unbalanced multiplex
+    assert_eq!(
+        why("[21]00"),
+        InvalidSiteswap::TooFewLandings {
+            beat: 0,
+            hand: None,
+            thrown: 2,
+            landing: 0
+        }
+    );
+    // "(0,2)*" = (0,2)(2,0): the right 2 at beat 0 lands in the right hand at beat 2 and
+    // the left 2 at beat 2 in the left hand at beat 4 = beat 0, where the left hand
+    // throws a 0 (nothing)
+    assert_eq!(
+        why("(0,2)*"),
+        InvalidSiteswap::TooManyLandings {
+            beat: 0,
+            hand: Some(0),
+            thrown: 0,
+            landing: 1
+        }
+    );
+}
+
+/// The typed reasons in words: exactly the messages `cascade siteswap` has always
+/// printed (its end-to-end outputs), and `Analysis::reason` is that text.
+#[test]
+fn reasons_in_words() {
+    for (p, words) in [
+        ("54", "the average throw 9/2 = 4.5 is not a whole number, so no number of balls fits"),
+        ("4441", "the average throw 13/4 = 3.25 is not a whole number, so no number of balls fits"),
+        ("432", "collision: 4 at beat 0, 3 at beat 1 and 2 at beat 2 land together on beat 1, which throws only 1"),
+        ("(2x,2)", "collision: 2x at beat 0 and 2 at beat 0 land together on beat 0 in hand 1, which throws only 1"),
+        ("(3,3)", "odd throw 3 in synchronous pair 1 (left hand): synchronous throws must be even"),
+        ("(4,3x)", "odd throw 3x in synchronous pair 1 (right hand): synchronous throws must be even"),
+        ("[21]00", "beat 0 throws 2 but only 0 lands there"),
+        ("(0,2)*", "1 balls land on beat 0 in hand 0, which throws only 0"),
+    ] {
+        assert_eq!(why(p).to_string(), words, "{p}");
+        let a = analyze(p).unwrap();
+        assert_eq!(a.reason.as_deref(), Some(words), "{p}");
+    }
+    // an invalid pattern whose average is whole still reports it; a fractional or odd one
+    // has none: 4+3+2 = 9 over 3 beats is 3
+    assert_eq!(analyze("432").unwrap().balls, Some(3));
+    assert_eq!(analyze("54").unwrap().balls, None);
+    assert_eq!(analyze("(3,3)").unwrap().balls, None);
+}
+
+/// The valid type and the text-level error.
+#[test]
+fn valid_siteswap_from_text() {
+    let v = ValidSiteswap::parse("531").unwrap();
+    assert_eq!(v.balls(), 3);
+    assert_eq!(v.analysis(), analyze("531").unwrap());
+    assert_eq!(
+        ValidSiteswap::try_from(Siteswap::parse("441").unwrap())
+            .unwrap()
+            .balls(),
+        3
+    );
+    match ValidSiteswap::parse("432").unwrap_err() {
+        PatternError::Invalid { pattern, source } => {
+            assert_eq!(pattern, "432");
+            assert!(matches!(source, InvalidSiteswap::Collision { beat: 1, .. }));
+        }
+        e => panic!("{e}"),
+    }
+    let e = ValidSiteswap::parse("3)").unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "cannot read the pattern '3)': unbalanced ')' at position 2"
+    );
+    // one throw equal to the number of balls is uniform; 531 and 33 are not recognised
+    // as uniform (the second is written out twice)
+    assert!(ValidSiteswap::parse("3").unwrap().is_uniform());
+    assert!(ValidSiteswap::parse("(4,4)").unwrap().is_uniform());
+    assert!(!ValidSiteswap::parse("531").unwrap().is_uniform());
+    assert!(!ValidSiteswap::parse("[33]").unwrap().is_uniform());
+}
+
+/// Parse errors carry a kind and the 1-based position of the offending character (one
+/// past the end when the text stops too early).
+#[test]
+fn parse_errors_are_typed() {
+    use ParseErrorKind as K;
+    for (p, kind, position) in [
+        ("3)", K::UnopenedPair, 2),
+        ("[43", K::UnclosedMultiplex, 4),
+        ("(4,4", K::UnclosedPair, 5),
+        ("(4", K::PairMissingComma, 3),
+        ("(4;4)", K::PairExpectedComma(';'), 3),
+        ("(4,4]", K::PairExpectedClose(']'), 5),
+        ("3]", K::UnopenedMultiplex, 2),
+        ("5#1", K::UnknownCharacter('#'), 2),
+        ("(4,4)3", K::AsyncAfterPair, 6),
+        ("3(4,4)", K::PairAfterAsync, 2),
+        ("3*", K::StarWithoutPairs, 2),
+        ("(4,4)*3", K::StarNotLast, 7),
+        ("4x", K::CrossOutsidePair, 2),
+        // lower-case x is the throw value 33; only an upper-case X stands alone
+        ("(X,4)", K::CrossWithoutValue, 2),
+        ("  ", K::Empty, 3),
+        ("[]", K::EmptyMultiplex, 2),
+        ("[4[3]]", K::NestedMultiplex, 3),
+        ("3,", K::StrayComma, 2),
+        ("(4,", K::UnexpectedEnd, 4),
+    ] {
+        let e = Siteswap::parse(p).unwrap_err();
+        assert_eq!((e.kind, e.position), (kind, position), "{p}: {e}");
     }
 }
 
