@@ -3,9 +3,13 @@
 //! dwell) equal to the rhythm schedule, any flight model through the trait, the report
 //! and its trajectory CSV, and parameter errors.
 
-use cascade::flight::{FlightModel, Ideal, Launch, LinearDrag, Model, QuadraticDrag};
+use cascade::flight::{
+    Air, Ball, BallDrag, Flight, FlightError, FlightModel, Ideal, Launch, LinearDrag, Model,
+    QuadraticDrag, State,
+};
 use cascade::param::Param;
 use cascade::pattern::juggle::{Dwell, Hands, Juggle, JuggleError, Timing};
+use cascade::pattern::report::DEFAULT_BALL_RADIUS_M;
 use cascade::pattern::siteswap::ValidSiteswap;
 use cascade::rhythm::{Cascade, Rhythm};
 
@@ -261,4 +265,125 @@ fn bad_parameters_are_errors() {
         .run()
         .unwrap_err();
     assert!(matches!(e, JuggleError::TooManySamples { .. }), "{e}");
+}
+
+/// A flight model of the caller's own: the ideal model behind a wrapper that also knows
+/// its ball. `Juggle` reaches it only through the trait.
+struct OwnModel(Ideal);
+
+impl FlightModel for OwnModel {
+    fn name(&self) -> &'static str {
+        "own"
+    }
+    fn gravity_m_s2(&self) -> f64 {
+        self.0.gravity_m_s2()
+    }
+    fn state(&self, launch: &Launch, tau_s: f64) -> Result<State, FlightError> {
+        self.0.state(launch, tau_s)
+    }
+    fn flight(&self, launch: &Launch) -> Result<Flight, FlightError> {
+        self.0.flight(launch)
+    }
+    fn vertical_speed_for_flight_time(&self, flight_time_s: f64) -> Option<f64> {
+        self.0.vertical_speed_for_flight_time(flight_time_s)
+    }
+    fn horizontal_speed_for_range(&self, flight_time_s: f64, range_m: f64) -> Option<f64> {
+        self.0.horizontal_speed_for_range(flight_time_s, range_m)
+    }
+    fn ball_radius_m(&self) -> Option<f64> {
+        Some(0.05)
+    }
+}
+
+/// `Juggle<M>` with a model of one's own plans exactly what `Juggle<Model>` plans with
+/// the built-in model it wraps (the same trait calls, so the same bits), and the report
+/// checks collisions with that model's ball radius unless told otherwise.
+#[test]
+fn any_flight_model_flies_a_pattern() {
+    let ideal = Ideal::new(G).unwrap();
+    let timing = Timing::new(0.25, Dwell::Ratio(0.3)).unwrap();
+    let ss = ValidSiteswap::parse("531").unwrap();
+    let own = Juggle::new(ss.clone(), timing, Hands::default(), OwnModel(ideal)).unwrap();
+    let built_in: Juggle = Juggle::new(ss, timing, Hands::default(), Model::Ideal(ideal)).unwrap();
+    assert_eq!(own.plans(), built_in.plans());
+    let r = own.report().run().unwrap();
+    assert_eq!((r.model, r.collision.ball_radius_m), ("own", 0.05));
+    let r = own.report().ball_radius_m(0.01).run().unwrap();
+    assert_eq!(r.collision.ball_radius_m, 0.01);
+    // a model without a ball: the default radius
+    assert_eq!(
+        built_in.report().run().unwrap().collision.ball_radius_m,
+        DEFAULT_BALL_RADIUS_M
+    );
+}
+
+/// The report of "3" with a stage ball at b = 0.25 s, r = 0.65 (D = 0.325 s): Shannon
+/// applies and both sides are 2·N·b = 1.5 s; the uniform throw flies 3b - D = 0.425 s;
+/// the collision check uses the stage ball's 48.5 mm radius. Two balls of one multiplex
+/// thrown alike coincide, so "[33]" touches whatever the radius.
+#[test]
+fn report_of_a_cascade() {
+    let stage = Model::Ball(BallDrag::new(G, Ball::STAGE_BALL, Air::AT_20C).unwrap());
+    let t = Timing::new(0.25, Dwell::Ratio(0.65)).unwrap();
+    let j = Juggle::new(
+        ValidSiteswap::parse("3").unwrap(),
+        t,
+        Hands::default(),
+        stage,
+    )
+    .unwrap();
+    let r = j.report().run().unwrap();
+    assert!(r.shannon.uniform && r.shannon.holds);
+    assert!((r.shannon.lhs_f_plus_d_times_h - 1.5).abs() < 1e-15);
+    assert!((r.shannon.rhs_v_plus_d_times_n - 1.5).abs() < 1e-15);
+    assert!((r.timing.flight_time_uniform_s - 0.425).abs() < 1e-15);
+    assert_eq!(r.collision.ball_radius_m, 0.0485);
+    assert_eq!(r.analysis, ValidSiteswap::parse("3").unwrap().analysis());
+    let j = Juggle::new(
+        ValidSiteswap::parse("[33]").unwrap(),
+        t,
+        Hands::default(),
+        quad(),
+    )
+    .unwrap();
+    let r = j.report().ball_radius_m(1e-6).run().unwrap();
+    assert!(r.collision.touching, "{:?}", r.collision);
+    assert!(!r.shannon.uniform && r.shannon.holds);
+}
+
+/// The trajectory CSV: its header, every ball at every sample time (2 hand periods of
+/// "3" = 4 beats = 1 s, every 0.05 s: 21 times × 3 balls), numbers that read back to the
+/// simulation's own bits (shortest round-trip form), and at t = 0 a ball just thrown
+/// from hand 0's throw point (-w/2 = -0.15 m, y = 0).
+#[test]
+fn trajectory_csv() {
+    let t = Timing::new(0.25, Dwell::Ratio(0.5)).unwrap();
+    let j = Juggle::new(
+        ValidSiteswap::parse("3").unwrap(),
+        t,
+        Hands::default(),
+        quad(),
+    )
+    .unwrap();
+    let r = j.report().periods(2.0).sample_step_s(0.05).run().unwrap();
+    let mut out = Vec::new();
+    r.write_trajectory_csv(&mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t_s,ball,x_m,y_m,state"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let samples = r.simulation().samples();
+    assert_eq!(rows.len(), 21 * 3);
+    assert_eq!(samples.len(), rows.len());
+    for (row, s) in rows.iter().zip(&samples) {
+        let num = |i: usize| row[i].parse::<f64>().unwrap();
+        assert_eq!((num(0), num(2), num(3)), (s.t_s, s.x_m, s.y_m), "{row:?}");
+        assert_eq!(row[1].parse::<u32>().unwrap(), s.ball);
+        assert_eq!(row[4], if s.in_flight { "in_flight" } else { "in_hand" });
+    }
+    assert!(
+        rows.iter()
+            .any(|r| r[0] == "0.0" && r[2] == "-0.15" && r[3] == "0.0" && r[4] == "in_flight"),
+        "{text}"
+    );
 }
