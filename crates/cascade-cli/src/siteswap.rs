@@ -8,6 +8,7 @@ use crate::output::{check_write, sig, AtomicFile};
 use crate::UserError;
 use cascade::param::Param;
 use cascade::pattern::juggle::{Dwell, Hands, Juggle, JuggleError, Timing};
+use cascade::pattern::report;
 use cascade::pattern::siteswap::{analyze, Analysis, PatternError, ValidSiteswap};
 use clap::Args;
 use std::path::PathBuf;
@@ -119,7 +120,7 @@ pub struct PatternArgs {
     #[arg(
         long,
         value_name = "N",
-        default_value_t = 2.0,
+        default_value_t = report::DEFAULT_PERIODS,
         allow_negative_numbers = true
     )]
     pub periods: f64,
@@ -132,7 +133,7 @@ pub struct PatternArgs {
     #[arg(
         long,
         value_name = "S",
-        default_value_t = 0.01,
+        default_value_t = report::DEFAULT_SAMPLE_STEP_S,
         allow_negative_numbers = true
     )]
     pub sample_step: f64,
@@ -273,7 +274,7 @@ pub struct JuggleFlags {
     #[arg(
         long,
         value_name = "M",
-        default_value_t = 0.3,
+        default_value_t = Hands::DEFAULT_SEPARATION_M,
         allow_negative_numbers = true
     )]
     pub hand_separation: f64,
@@ -282,7 +283,7 @@ pub struct JuggleFlags {
     #[arg(
         long,
         value_name = "M",
-        default_value_t = 0.1,
+        default_value_t = Hands::DEFAULT_CATCH_OFFSET_M,
         allow_negative_numbers = true
     )]
     pub catch_offset: f64,
