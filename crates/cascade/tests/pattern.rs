@@ -1,10 +1,16 @@
 //! Patterns flown with physics: Shannon's theorem for uniform patterns, launches that
-//! re-fly to their catch points, the collision check, and the paper's cascade ("3"
-//! with no dwell) equal to the rhythm schedule.
+//! re-fly to their catch points, the collision check, the paper's cascade ("3" with no
+//! dwell) equal to the rhythm schedule, any flight model through the trait, the report
+//! and its trajectory CSV, and parameter errors.
 
-use cascade::flight::{FlightModel, Launch, LinearDrag, Model, QuadraticDrag};
+use cascade::flight::{
+    Air, Ball, BallDrag, Flight, FlightError, FlightModel, Ideal, Launch, LinearDrag, Model,
+    QuadraticDrag, State,
+};
+use cascade::param::Param;
 use cascade::pattern::juggle::{Dwell, Hands, Juggle, JuggleError, Timing};
-use cascade::pattern::siteswap::Siteswap;
+use cascade::pattern::report::DEFAULT_BALL_RADIUS_M;
+use cascade::pattern::siteswap::ValidSiteswap;
 use cascade::rhythm::{Cascade, Rhythm};
 
 const G: f64 = 9.80665;
@@ -25,13 +31,13 @@ fn shannon_holds_for_uniform_patterns() {
                 (l - rr).abs() < 1e-14 * rr.max(1.0),
                 "n={n} r={r}: {l} vs {rr}"
             );
-            assert!((t.dwell_s - 2.0 * r * 0.22).abs() < 1e-16);
-            assert!((t.dwell_s + t.vacant_s - 0.44).abs() < 1e-15);
+            assert!((t.dwell_s() - 2.0 * r * 0.22).abs() < 1e-16);
+            assert!((t.dwell_s() + t.vacant_s() - 0.44).abs() < 1e-15);
         }
     }
     // Juggling Lab's default dwell of 1.3 beats is r = 0.65
     let t = Timing::new(0.25, Dwell::Ratio(0.65)).unwrap();
-    assert!((t.dwell_s - 1.3 * 0.25).abs() < 1e-15);
+    assert!((t.dwell_s() - 1.3 * 0.25).abs() < 1e-15);
 }
 
 /// Every throw's launch re-flies (with the same model) to its catch point in its flight
@@ -39,7 +45,7 @@ fn shannon_holds_for_uniform_patterns() {
 #[test]
 fn launches_refly_to_their_catch_points() {
     let models = [
-        Model::Ideal(cascade::flight::Ideal::new(G).unwrap()),
+        Model::Ideal(Ideal::new(G).unwrap()),
         Model::Linear(LinearDrag::new(G, 0.05).unwrap()),
         quad(),
     ];
@@ -53,7 +59,7 @@ fn launches_refly_to_their_catch_points() {
             ("744", 0.6),
         ] {
             let j = Juggle::new(
-                Siteswap::parse(p).unwrap(),
+                ValidSiteswap::parse(p).unwrap(),
                 Timing::new(0.25, Dwell::Ratio(r)).unwrap(),
                 Hands::default(),
                 model,
@@ -73,7 +79,7 @@ fn launches_refly_to_their_catch_points() {
                     "{p} {}",
                     plan.label
                 );
-                let expect = plan.value as f64 * 0.25 - j.timing().dwell_s;
+                let expect = plan.value as f64 * 0.25 - j.timing().dwell_s();
                 assert!((plan.flight_time_s - expect).abs() < 1e-15);
             }
         }
@@ -86,7 +92,7 @@ fn launches_refly_to_their_catch_points() {
 fn collision_check() {
     let t = Timing::new(0.25, Dwell::Ratio(0.5)).unwrap();
     let j = Juggle::new(
-        Siteswap::parse("[33]").unwrap(),
+        ValidSiteswap::parse("[33]").unwrap(),
         t,
         Hands::default(),
         quad(),
@@ -95,7 +101,13 @@ fn collision_check() {
     let c = j.simulate(2.0, 0.01).unwrap().closest_approach().unwrap();
     assert!(c.distance_m < 1e-12, "{c:?}");
     let t = Timing::new(0.25, Dwell::Ratio(0.65)).unwrap();
-    let j = Juggle::new(Siteswap::parse("3").unwrap(), t, Hands::default(), quad()).unwrap();
+    let j = Juggle::new(
+        ValidSiteswap::parse("3").unwrap(),
+        t,
+        Hands::default(),
+        quad(),
+    )
+    .unwrap();
     let c = j.simulate(3.0, 0.01).unwrap().closest_approach().unwrap();
     assert!(c.distance_m > 0.065, "{c:?}");
 }
@@ -111,7 +123,13 @@ fn simulation_keeps_every_ball() {
         ("51", 3),
     ] {
         let t = Timing::new(0.25, Dwell::Ratio(0.3)).unwrap();
-        let j = Juggle::new(Siteswap::parse(p).unwrap(), t, Hands::default(), quad()).unwrap();
+        let j = Juggle::new(
+            ValidSiteswap::parse(p).unwrap(),
+            t,
+            Hands::default(),
+            quad(),
+        )
+        .unwrap();
         let s = j.simulate(2.0, 0.05).unwrap().samples();
         for k in 0..=40 {
             let at: Vec<_> = s
@@ -129,13 +147,13 @@ fn simulation_keeps_every_ball() {
 fn pattern_3_without_dwell_equals_the_schedule() {
     let beat = 0.3;
     let model = quad();
-    let hands = Hands {
-        separation_m: 0.4,
-        catch_offset_m: 0.0,
-        ..Hands::default()
-    };
+    let hands = Hands::builder()
+        .separation_m(0.4)
+        .catch_offset_m(0.0)
+        .build()
+        .unwrap();
     let j = Juggle::new(
-        Siteswap::parse("3").unwrap(),
+        ValidSiteswap::parse("3").unwrap(),
         Timing::new(beat, Dwell::Seconds(0.0)).unwrap(),
         hands,
         model,
@@ -176,17 +194,196 @@ fn pattern_3_without_dwell_equals_the_schedule() {
     }
 }
 
+/// Every bad value is a parameter error naming its parameter (and the range computed
+/// from the beat for a dwell in seconds: [0, 2b)), and a dwell as long as a throw's whole
+/// span is rejected by the plan: a 1 lasts 1·b = 0.25 s, the dwell is 2·0.65·0.25 =
+/// 0.325 s, so F = -0.075 s.
 #[test]
 fn bad_parameters_are_errors() {
-    assert!(Timing::new(0.0, Dwell::Ratio(0.5)).is_err());
-    assert!(Timing::new(0.25, Dwell::Ratio(1.0)).is_err());
-    assert!(Timing::new(0.25, Dwell::Seconds(0.5)).is_err());
-    let t = Timing::new(0.25, Dwell::Ratio(0.65)).unwrap();
-    let e = Juggle::new(Siteswap::parse("531").unwrap(), t, Hands::default(), quad()).unwrap_err();
-    assert!(
-        matches!(e, JuggleError::DwellTooLong { value: 1, .. }),
-        "{e}"
+    let param = |e: cascade::param::ParamError| e.parameter;
+    assert_eq!(
+        param(Timing::new(0.0, Dwell::Ratio(0.5)).unwrap_err()),
+        Param::Beat
     );
-    let e = Juggle::new(Siteswap::parse("432").unwrap(), t, Hands::default(), quad()).unwrap_err();
-    assert!(e.to_string().contains("not a valid pattern"));
+    assert_eq!(
+        param(Timing::new(0.25, Dwell::Ratio(1.0)).unwrap_err()),
+        Param::DwellRatio
+    );
+    let e = Timing::new(0.25, Dwell::Seconds(0.5)).unwrap_err();
+    assert_eq!((e.parameter, e.range.max), (Param::Dwell, 0.5));
+    assert_eq!(
+        e.to_string(),
+        "dwell must be in [0, 0.5) s (2 beats), got 0.5"
+    );
+    assert_eq!(
+        param(Hands::builder().separation_m(f64::NAN).build().unwrap_err()),
+        Param::HandSeparation
+    );
+    assert_eq!(
+        param(Hands::builder().catch_offset_m(-0.1).build().unwrap_err()),
+        Param::CatchOffset
+    );
+    assert_eq!(
+        param(Hands::builder().scoop_depth_m(-1.0).build().unwrap_err()),
+        Param::ScoopDepth
+    );
+    let t = Timing::new(0.25, Dwell::Ratio(0.65)).unwrap();
+    let e = Juggle::new(
+        ValidSiteswap::parse("531").unwrap(),
+        t,
+        Hands::default(),
+        quad(),
+    )
+    .unwrap_err();
+    match e {
+        JuggleError::DwellTooLong { value, dwell_s, .. } => {
+            assert_eq!(value, 1);
+            assert!((dwell_s - 0.325).abs() < 1e-15);
+        }
+        e => panic!("{e}"),
+    }
+    let j = Juggle::new(
+        ValidSiteswap::parse("3").unwrap(),
+        t,
+        Hands::default(),
+        quad(),
+    )
+    .unwrap();
+    let e = j.simulate(0.0, 0.01).unwrap_err();
+    assert!(matches!(e, JuggleError::Param(p) if p.parameter == Param::Duration));
+    let e = j.report().sample_step_s(-1.0).run().unwrap_err();
+    assert!(matches!(e, JuggleError::Param(p) if p.parameter == Param::SampleStep));
+    let e = j.report().periods(0.0).run().unwrap_err();
+    assert!(matches!(e, JuggleError::Param(p) if p.parameter == Param::Periods));
+    let e = j.report().ball_radius_m(0.0).run().unwrap_err();
+    assert!(matches!(e, JuggleError::Param(p) if p.parameter == Param::BallRadius));
+    // 1e5 periods of one hand period (2 beats of 0.25 s) = 5e4 s at 1e-3 s: 5e7 samples
+    let e = j
+        .report()
+        .periods(1e5)
+        .sample_step_s(1e-3)
+        .run()
+        .unwrap_err();
+    assert!(matches!(e, JuggleError::TooManySamples { .. }), "{e}");
+}
+
+/// A flight model of the caller's own: the ideal model behind a wrapper that also knows
+/// its ball. `Juggle` reaches it only through the trait.
+struct OwnModel(Ideal);
+
+impl FlightModel for OwnModel {
+    fn name(&self) -> &'static str {
+        "own"
+    }
+    fn gravity_m_s2(&self) -> f64 {
+        self.0.gravity_m_s2()
+    }
+    fn state(&self, launch: &Launch, tau_s: f64) -> Result<State, FlightError> {
+        self.0.state(launch, tau_s)
+    }
+    fn flight(&self, launch: &Launch) -> Result<Flight, FlightError> {
+        self.0.flight(launch)
+    }
+    fn vertical_speed_for_flight_time(&self, flight_time_s: f64) -> Option<f64> {
+        self.0.vertical_speed_for_flight_time(flight_time_s)
+    }
+    fn horizontal_speed_for_range(&self, flight_time_s: f64, range_m: f64) -> Option<f64> {
+        self.0.horizontal_speed_for_range(flight_time_s, range_m)
+    }
+    fn ball_radius_m(&self) -> Option<f64> {
+        Some(0.05)
+    }
+}
+
+/// `Juggle<M>` with a model of one's own plans exactly what `Juggle<Model>` plans with
+/// the built-in model it wraps (the same trait calls, so the same bits), and the report
+/// checks collisions with that model's ball radius unless told otherwise.
+#[test]
+fn any_flight_model_flies_a_pattern() {
+    let ideal = Ideal::new(G).unwrap();
+    let timing = Timing::new(0.25, Dwell::Ratio(0.3)).unwrap();
+    let ss = ValidSiteswap::parse("531").unwrap();
+    let own = Juggle::new(ss.clone(), timing, Hands::default(), OwnModel(ideal)).unwrap();
+    let built_in: Juggle = Juggle::new(ss, timing, Hands::default(), Model::Ideal(ideal)).unwrap();
+    assert_eq!(own.plans(), built_in.plans());
+    let r = own.report().run().unwrap();
+    assert_eq!((r.model, r.collision.ball_radius_m), ("own", 0.05));
+    let r = own.report().ball_radius_m(0.01).run().unwrap();
+    assert_eq!(r.collision.ball_radius_m, 0.01);
+    // a model without a ball: the default radius
+    assert_eq!(
+        built_in.report().run().unwrap().collision.ball_radius_m,
+        DEFAULT_BALL_RADIUS_M
+    );
+}
+
+/// The report of "3" with a stage ball at b = 0.25 s, r = 0.65 (D = 0.325 s): Shannon
+/// applies and both sides are 2·N·b = 1.5 s; the uniform throw flies 3b - D = 0.425 s;
+/// the collision check uses the stage ball's 48.5 mm radius. Two balls of one multiplex
+/// thrown alike coincide, so "[33]" touches whatever the radius.
+#[test]
+fn report_of_a_cascade() {
+    let stage = Model::Ball(BallDrag::new(G, Ball::STAGE_BALL, Air::AT_20C).unwrap());
+    let t = Timing::new(0.25, Dwell::Ratio(0.65)).unwrap();
+    let j = Juggle::new(
+        ValidSiteswap::parse("3").unwrap(),
+        t,
+        Hands::default(),
+        stage,
+    )
+    .unwrap();
+    let r = j.report().run().unwrap();
+    assert!(r.shannon.uniform && r.shannon.holds);
+    assert!((r.shannon.lhs_f_plus_d_times_h - 1.5).abs() < 1e-15);
+    assert!((r.shannon.rhs_v_plus_d_times_n - 1.5).abs() < 1e-15);
+    assert!((r.timing.flight_time_uniform_s - 0.425).abs() < 1e-15);
+    assert_eq!(r.collision.ball_radius_m, 0.0485);
+    assert_eq!(r.analysis, ValidSiteswap::parse("3").unwrap().analysis());
+    let j = Juggle::new(
+        ValidSiteswap::parse("[33]").unwrap(),
+        t,
+        Hands::default(),
+        quad(),
+    )
+    .unwrap();
+    let r = j.report().ball_radius_m(1e-6).run().unwrap();
+    assert!(r.collision.touching, "{:?}", r.collision);
+    assert!(!r.shannon.uniform && r.shannon.holds);
+}
+
+/// The trajectory CSV: its header, every ball at every sample time (2 hand periods of
+/// "3" = 4 beats = 1 s, every 0.05 s: 21 times × 3 balls), numbers that read back to the
+/// simulation's own bits (shortest round-trip form), and at t = 0 a ball just thrown
+/// from hand 0's throw point (-w/2 = -0.15 m, y = 0).
+#[test]
+fn trajectory_csv() {
+    let t = Timing::new(0.25, Dwell::Ratio(0.5)).unwrap();
+    let j = Juggle::new(
+        ValidSiteswap::parse("3").unwrap(),
+        t,
+        Hands::default(),
+        quad(),
+    )
+    .unwrap();
+    let r = j.report().periods(2.0).sample_step_s(0.05).run().unwrap();
+    let mut out = Vec::new();
+    r.write_trajectory_csv(&mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t_s,ball,x_m,y_m,state"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let samples = r.simulation().samples();
+    assert_eq!(rows.len(), 21 * 3);
+    assert_eq!(samples.len(), rows.len());
+    for (row, s) in rows.iter().zip(&samples) {
+        let num = |i: usize| row[i].parse::<f64>().unwrap();
+        assert_eq!((num(0), num(2), num(3)), (s.t_s, s.x_m, s.y_m), "{row:?}");
+        assert_eq!(row[1].parse::<u32>().unwrap(), s.ball);
+        assert_eq!(row[4], if s.in_flight { "in_flight" } else { "in_hand" });
+    }
+    assert!(
+        rows.iter()
+            .any(|r| r[0] == "0.0" && r[2] == "-0.15" && r[3] == "0.0" && r[4] == "in_flight"),
+        "{text}"
+    );
 }
