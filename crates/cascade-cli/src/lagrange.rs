@@ -5,7 +5,9 @@ use crate::outln;
 use crate::UserError;
 use cascade::integrate::{Direction, Settings};
 use cascade::lagrange::expr::{parse_condition, ExprError};
-use cascade::lagrange::{accelerations, simulate, ExprSystem, PointBall, RunSettings, MAX_DOF};
+use cascade::lagrange::{
+    accelerations, simulate, ExprSystem, PointBall, RunSettings, MAX_COORDINATES,
+};
 use clap::{Args, ValueEnum};
 use serde_json::{json, Map, Value};
 
@@ -29,7 +31,7 @@ pub enum Format {
 ///   --initial x=0,y=0,x_dot=3.86,y_dot=4.6 --until 'y < 0'
 #[derive(Args, Debug)]
 pub struct LagrangeArgs {
-    /// Generalized coordinates, comma-separated names (1 to 16).
+    /// Generalized coordinates, comma-separated names (1 to 256).
     #[arg(long, value_name = "NAMES", required_unless_present = "check")]
     pub coords: Option<String>,
 
@@ -183,9 +185,9 @@ pub fn run(a: LagrangeArgs) -> Result<(), UserError> {
         .map(|c| c.trim().to_string())
         .filter(|c| !c.is_empty())
         .collect();
-    if coords.is_empty() || coords.len() > MAX_DOF {
+    if coords.is_empty() || coords.len() > MAX_COORDINATES {
         return Err(UserError(format!(
-            "--coords must name 1 to {MAX_DOF} coordinates, got {}",
+            "--coords must name 1 to {MAX_COORDINATES} coordinates, got {}",
             coords.len()
         )));
     }

@@ -174,7 +174,7 @@ struct ReynoldsRhs {
     air: Air,
 }
 
-impl OdeSystem<4> for ReynoldsRhs {
+impl OdeSystem<[f64; 4]> for ReynoldsRhs {
     fn rhs(&self, _t: f64, y: &[f64; 4]) -> [f64; 4] {
         let sp = (y[2] * y[2] + y[3] * y[3]).sqrt();
         let b = if sp > 0.0 {

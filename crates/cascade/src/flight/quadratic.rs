@@ -20,7 +20,8 @@
 //! (about 1e3 < Re < 2e5 for a sphere); see [`BallDrag`](super::BallDrag) for C_d(Re).
 
 use super::{check_gravity, check_tau, Flight, FlightError, FlightModel, Hodograph, Launch, State};
-use crate::integrate::{Direction, Dop853, Settings};
+use crate::integrate::coefficients as co;
+use crate::integrate::{Direction, Dop853, OdeSystem, Settings};
 
 /// How the quadratic-drag flight is computed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,7 +55,7 @@ pub(crate) struct QuadraticRhs {
     pub b: f64,
 }
 
-impl crate::integrate::OdeSystem<4> for QuadraticRhs {
+impl OdeSystem<[f64; 4]> for QuadraticRhs {
     #[inline(always)]
     fn rhs(&self, _t: f64, y: &[f64; 4]) -> [f64; 4] {
         let sp = (y[2] * y[2] + y[3] * y[3]).sqrt();
@@ -66,13 +67,79 @@ impl crate::integrate::OdeSystem<4> for QuadraticRhs {
 
     #[inline(always)]
     fn dop853_stages(&self, _t: f64, y: &[f64; 4], h: f64, k: &mut [[f64; 4]; 16]) {
-        crate::integrate::quadratic_drag_stages(self.g, self.b, y, h, k);
+        quadratic_drag_stages(self.g, self.b, y, h, k);
     }
+}
+
+/// `OdeSystem::dop853_stages` for the planar quadratic-drag projectile
+/// (x, y, vx, vy)' = (vx, vy, -b |v| vx, -g - b |v| vy), the same stages as
+/// the default (plain evaluations of f) up to rounding, on a shorter dependency chain.
+///
+/// f depends on the velocity only, so only the velocity parts of the stage points are
+/// formed, and the position parts of the stages are the stage velocities themselves.
+/// Each stage point is V_i = W_i - m_i V_{i-1}, where
+/// W_i = v + h Σ_{j<i-1} a_ij A_j + h a_{i,i-1} (0, -g) holds the older stages and
+/// m_i = h a_{i,i-1} b s_{i-1} (s = |V|, A = f's acceleration part). Its squared speed
+/// is then
+///
+/// ```text
+/// q_i = |W_i|² + (h a_{i,i-1} b q_{i-1})² - 2 h a_{i,i-1} b (W_i · V_{i-1}) s_{i-1}
+/// ```
+///
+/// (using s_{i-1}² = q_{i-1}), whose every term but the last factor is ready before
+/// s_{i-1} = sqrt(q_{i-1}) is: one multiply and one subtraction separate consecutive
+/// square roots, instead of the five operations of forming V_i, |V_i|² and A_{i-1} on
+/// the way. The cancellation in q_i costs at most a few ulps of |W_i|² + (m_i |V_{i-1}|)²,
+/// which in the acceleration is b times that, far below the integrator's tolerances.
+#[inline(always)]
+fn quadratic_drag_stages(g: f64, b: f64, y: &[f64; 4], h: f64, k: &mut [[f64; 4]; 16]) {
+    let (vx, vy) = (y[2], y[3]);
+    let ha = h * co::A1[0].1;
+    let (mut px, mut py) = (vx + ha * k[0][2], vy + ha * k[0][3]);
+    let mut q = px * px + py * py;
+    let mut s = q.sqrt();
+    k[1] = [px, py, -(s * (b * px)), -g - s * (b * py)];
+    macro_rules! stage {
+        ($i:expr, $row:expr) => {{
+            let row = &$row;
+            let (&(_, a_last), older) = row.split_last().unwrap();
+            let (mut sx, mut sy) = (0.0, 0.0);
+            for &(j, a) in older {
+                sx += a * k[j][2];
+                sy += a * k[j][3];
+            }
+            let ha = h * a_last;
+            let hab = ha * b;
+            let wx = vx + h * sx;
+            let wy = (vy + h * sy) - ha * g;
+            let kk = (wx * wx + wy * wy) + (hab * q) * (hab * q);
+            let ll = 2.0 * hab * (wx * px + wy * py);
+            let q_new = (kk - ll * s).max(0.0);
+            let s_new = q_new.sqrt();
+            let m = hab * s;
+            px = wx - m * px;
+            py = wy - m * py;
+            q = q_new;
+            s = s_new;
+            k[$i] = [px, py, -(s * (b * px)), -g - s * (b * py)];
+        }};
+    }
+    stage!(2, co::A2);
+    stage!(3, co::A3);
+    stage!(4, co::A4);
+    stage!(5, co::A5);
+    stage!(6, co::A6);
+    stage!(7, co::A7);
+    stage!(8, co::A8);
+    stage!(9, co::A9);
+    stage!(10, co::A10);
+    stage!(11, co::A11);
+    let _ = q;
 }
 
 /// Flight by integration of any (x, y, vx, vy) system that starts upward: the apex is
 /// the event vy = 0 (falling), the landing the event y = 0 (falling).
-pub(crate) fn integrate_flight<S: crate::integrate::OdeSystem<4>>(
+pub(crate) fn integrate_flight<S: OdeSystem<[f64; 4]>>(
     sys: &S,
     launch: &Launch,
     g: f64,
@@ -81,7 +148,7 @@ pub(crate) fn integrate_flight<S: crate::integrate::OdeSystem<4>>(
     flight_from(sys, launch.vx_m_s(), launch.vy_m_s(), g, settings)
 }
 
-fn flight_from<S: crate::integrate::OdeSystem<4>>(
+fn flight_from<S: OdeSystem<[f64; 4]>>(
     sys: &S,
     vx0: f64,
     vy0: f64,
@@ -91,14 +158,13 @@ fn flight_from<S: crate::integrate::OdeSystem<4>>(
     // Drag only shortens the flight: the ideal flight time bounds the search.
     let t_ideal = 2.0 * vy0 / g;
     let t_end = 2.0 * t_ideal;
-    let settings = Settings {
-        max_step: settings.max_step.min(0.25 * t_ideal),
-        ..settings
-    };
+    let settings = settings.capped_max_step(0.25 * t_ideal);
     // First step from the flight's own time scale (a twentieth of the ideal flight at
     // 1e-11, scaled as tol^(1/8) like the steps themselves) instead of the generic
     // heuristic, whose tiny first step costs nearly a whole extra step.
-    let h0 = 0.05 * t_ideal * (settings.rtol / 1e-11).powf(0.125);
+    // (A launch so slow that this underflows takes the heuristic.)
+    let h0 = Some(0.05 * t_ideal * (settings.rtol() / 1e-11).powf(0.125))
+        .filter(|h| h.is_finite() && *h > 0.0);
     let mut rk = Dop853::with_first_step(sys, 0.0, [0.0, 0.0, vx0, vy0], t_end, settings, h0)?;
     let (t_apex, apex) = rk
         .advance_to_crossing(3, 0.0, Direction::Falling, t_end)?
@@ -117,7 +183,7 @@ fn flight_from<S: crate::integrate::OdeSystem<4>>(
 }
 
 /// State at τ by integration from the launch.
-pub(crate) fn integrate_state<S: crate::integrate::OdeSystem<4>>(
+pub(crate) fn integrate_state<S: OdeSystem<[f64; 4]>>(
     sys: &S,
     launch: &Launch,
     tau_s: f64,

@@ -33,7 +33,7 @@
 
 pub mod expr;
 
-use crate::integrate::{Direction, Dop853, IntegrateError, Settings};
+use crate::integrate::{Direction, Dop853, IntegrateError, OdeSystem, Settings};
 use nalgebra::{DMatrix, DVector};
 use num_dual::{gradient, hessian, DualNum};
 use thiserror::Error;
@@ -248,22 +248,29 @@ pub struct Trajectory {
     pub stopped_by_event: bool,
 }
 
-/// The largest number of coordinates [`simulate`] takes (the first-order system has
-/// twice as many components and is integrated in a fixed-size array).
-pub const MAX_DOF: usize = 16;
+/// The largest number of coordinates [`simulate`] takes. Each evaluation of the
+/// equations of motion takes the Hessian of L over (q, q̇, t) in dual numbers that carry
+/// (2n + 1)² second derivatives each (2 MB apiece at n = 256), so the cost of one
+/// evaluation grows as n² per operation of L; beyond a few hundred coordinates the
+/// engine is the wrong tool rather than merely slow.
+pub const MAX_COORDINATES: usize = 256;
 
 /// An event: g(t, q, q̇) crossing zero in a direction.
 pub type EventFn<'a> = &'a dyn Fn(f64, &[f64], &[f64]) -> f64;
 
-struct FirstOrder<'a, S: System, const M: usize> {
+/// The first-order system y = (q, q̇), y' = (q̇, q̈), of any size. An error of the
+/// equations of motion is kept (the first one) and the derivative comes back as NaN,
+/// which stops the step; the run then reports the kept error.
+struct FirstOrder<'a, S: System> {
     sys: &'a S,
+    n: usize,
     error: std::cell::RefCell<Option<LagrangeError>>,
 }
 
-impl<S: System, const M: usize> crate::integrate::OdeSystem<M> for FirstOrder<'_, S, M> {
-    fn rhs(&self, t: f64, y: &[f64; M]) -> [f64; M] {
-        let n = M / 2;
-        let mut out = [f64::NAN; M];
+impl<S: System> OdeSystem<Vec<f64>> for FirstOrder<'_, S> {
+    fn rhs(&self, t: f64, y: &Vec<f64>) -> Vec<f64> {
+        let n = self.n;
+        let mut out = vec![f64::NAN; 2 * n];
         match accelerations(self.sys, t, &y[..n], &y[n..]) {
             Ok(a) => {
                 out[..n].copy_from_slice(&y[n..]);
@@ -291,45 +298,37 @@ pub struct RunSettings {
     pub integrator: Settings,
 }
 
-fn run_fixed<S: System, const M: usize>(
+/// The run itself, once the input is checked: the integrator's stepping with events,
+/// sampled inside each accepted step from its dense output.
+fn run<S: System>(
     sys: &S,
     q0: &[f64],
     qd0: &[f64],
     settings: RunSettings,
     event: Option<(EventFn<'_>, Direction)>,
 ) -> Result<Trajectory, LagrangeError> {
-    let n = M / 2;
-    let fo = FirstOrder::<S, M> {
+    let n = q0.len();
+    let fo = FirstOrder {
         sys,
+        n,
         error: std::cell::RefCell::new(None),
     };
-    let mut y0 = [0.0; M];
-    y0[..n].copy_from_slice(q0);
-    y0[n..].copy_from_slice(qd0);
+    let y0: Vec<f64> = q0.iter().chain(qd0).copied().collect();
     // fail early, with the real reason, if the start is already singular
     accelerations(sys, 0.0, q0, qd0)?;
-    let integ = Settings {
-        max_step: settings.integrator.max_step.min(settings.sample_dt),
-        ..settings.integrator
-    };
-    let mut rk = Dop853::new(&fo, 0.0, y0, settings.t_end, integ)?;
-    let sample = |t: f64, y: &[f64; M]| Sample {
+    let integ = settings.integrator.capped_max_step(settings.sample_dt);
+    let failed = |e: IntegrateError| fo.error.borrow_mut().take().unwrap_or(e.into());
+    let mut rk = Dop853::new(&fo, 0.0, y0.clone(), settings.t_end, integ).map_err(failed)?;
+    let sample = |t: f64, y: &[f64]| Sample {
         t,
         q: y[..n].to_vec(),
         qd: y[n..].to_vec(),
     };
+    let mut watch = event
+        .map(|(g, dir)| rk.watch(move |t: f64, y: &Vec<f64>| g(t, &y[..n], &y[n..]), dir))
+        .transpose()?;
     let mut samples = vec![sample(0.0, &y0)];
     let mut next = 1u64;
-    let take_error = |e: Option<LagrangeError>, fallback: LagrangeError| e.unwrap_or(fallback);
-    let g = |t: f64, y: &[f64; M]| match &event {
-        Some((f, _)) => f(t, &y[..n], &y[n..]),
-        None => 1.0,
-    };
-    let dir = event
-        .as_ref()
-        .map(|(_, d)| *d)
-        .unwrap_or(Direction::Falling);
-    let mut g_old = g(0.0, &y0);
     loop {
         if rk.t() >= settings.t_end {
             return Ok(Trajectory {
@@ -338,25 +337,19 @@ fn run_fixed<S: System, const M: usize>(
                 stopped_by_event: false,
             });
         }
-        if let Err(e) = rk.step(settings.t_end - rk.t()) {
-            return Err(take_error(fo.error.borrow_mut().take(), e.into()));
-        }
+        let limit = settings.t_end - rk.t();
+        let stepped = match watch.as_mut() {
+            Some(w) => rk.step_watching(w, limit),
+            None => rk.step(limit).map(|_| None),
+        };
+        let event_time = stepped.map_err(failed)?;
         if let Some(e) = fo.error.borrow_mut().take() {
             return Err(e);
         }
-        let g_new = g(rk.t(), rk.y());
-        let crossed = event.is_some()
-            && match dir {
-                Direction::Falling => g_old > 0.0 && g_new <= 0.0,
-                Direction::Rising => g_old < 0.0 && g_new >= 0.0,
-                Direction::Either => (g_old > 0.0) != (g_new > 0.0),
-            };
         // stop time for sampling: the event inside this step, or the step's end
-        let (t_stop, stop_state) = if crossed {
-            let te = locate(&mut rk, &g, g_old, g_new);
-            (te, Some(rk.restep_to(te)))
-        } else {
-            (rk.t(), None)
+        let (t_stop, stop_state) = match event_time {
+            Some(te) => (te, Some(rk.event_state(te))),
+            None => (rk.t(), None),
         };
         while (next as f64) * settings.sample_dt < t_stop {
             let ts = next as f64 * settings.sample_dt;
@@ -373,49 +366,26 @@ fn run_fixed<S: System, const M: usize>(
                 stopped_by_event: true,
             });
         }
-        if g_new != 0.0 {
-            g_old = g_new;
-        }
     }
-}
-
-/// Root of g on the last step's dense output (bracketed secant-bisection to 1 ulp).
-fn locate<S: crate::integrate::OdeSystem<M>, const M: usize>(
-    rk: &mut Dop853<'_, S, M>,
-    g: &impl Fn(f64, &[f64; M]) -> f64,
-    ga: f64,
-    gb: f64,
-) -> f64 {
-    let (mut a, mut b) = (rk.t_old(), rk.t());
-    let (fa0, fb0) = (ga, gb);
-    if fb0 == 0.0 {
-        return b;
-    }
-    let f = |rk: &mut Dop853<'_, S, M>, t: f64| {
-        let y = rk.interpolate(t);
-        g(t, &y)
-    };
-    let roots = crate::roots::brent(|t| f(rk, t), a, b, fa0, fb0, 0.0);
-    if let Some((t, _)) = roots {
-        return t;
-    }
-    // fall back to bisection (g not finite inside the step)
-    for _ in 0..200 {
-        let c = 0.5 * (a + b);
-        if c <= a || c >= b {
-            break;
-        }
-        if (f(rk, c) > 0.0) == (fa0 > 0.0) {
-            a = c;
-        } else {
-            b = c;
-        }
-    }
-    b
 }
 
 /// Integrates the system from (q0, q̇0) at t = 0 until `settings.t_end` or until the
-/// event fires. At most [`MAX_DOF`] coordinates.
+/// event fires, with samples every `settings.sample_dt` (the integrator's steps are
+/// capped at that spacing). Any number of coordinates from 1 to [`MAX_COORDINATES`].
+///
+/// ```
+/// use cascade::integrate::{Direction, Settings};
+/// use cascade::lagrange::{simulate, Pendulum, RunSettings};
+/// // A 1 m pendulum released at rest from 0.1 rad: the first swing through θ = 0 comes
+/// // after a quarter period, (π/2) sqrt(l/g) (1 + θ0²/16 + ...).
+/// let p = Pendulum { mass_kg: 1.0, length_m: 1.0, gravity_m_s2: 9.80665 };
+/// let settings = RunSettings { t_end: 2.0, sample_dt: 0.1, integrator: Settings::default() };
+/// let down = |_t: f64, q: &[f64], _qd: &[f64]| q[0];
+/// let tr = simulate(&p, &[0.1], &[0.0], settings, Some((&down, Direction::Falling)))?;
+/// let quarter = std::f64::consts::FRAC_PI_2 / 9.80665f64.sqrt() * (1.0 + 0.01 / 16.0);
+/// assert!(tr.stopped_by_event && (tr.last.t - quarter).abs() < 1e-5);
+/// # Ok::<(), cascade::lagrange::LagrangeError>(())
+/// ```
 pub fn simulate<S: System>(
     sys: &S,
     q0: &[f64],
@@ -424,6 +394,13 @@ pub fn simulate<S: System>(
     event: Option<(EventFn<'_>, Direction)>,
 ) -> Result<Trajectory, LagrangeError> {
     let n = sys.dof();
+    if !(1..=MAX_COORDINATES).contains(&n) {
+        return Err(LagrangeError::InvalidParameter {
+            name: "number of coordinates",
+            value: n as f64,
+            range: "in 1..=256",
+        });
+    }
     check_len(n, q0.len())?;
     check_len(n, qd0.len())?;
     if !(settings.t_end.is_finite() && settings.t_end > 0.0) {
@@ -440,19 +417,7 @@ pub fn simulate<S: System>(
             range: "> 0 and finite",
         });
     }
-    macro_rules! dispatch {
-        ($($k:literal),*) => {
-            match n {
-                $($k => run_fixed::<S, { 2 * $k }>(sys, q0, qd0, settings, event),)*
-                _ => Err(LagrangeError::InvalidParameter {
-                    name: "number of coordinates",
-                    value: n as f64,
-                    range: "in 1..=16",
-                }),
-            }
-        };
-    }
-    dispatch!(1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16)
+    run(sys, q0, qd0, settings, event)
 }
 
 /// A point ball in Cartesian coordinates, y up: (x, y) in the vertical plane (paper

@@ -1,0 +1,156 @@
+//! Unit tests of the integrator: closed-form solutions, events, the dynamic-size state
+//! against the fixed-size one, and bad input.
+
+use super::events::first_positive_root;
+use super::*;
+
+/// The tolerance these expectations were written for.
+fn tight() -> Settings {
+    Settings::default().with_tolerance(1e-13, 1e-13).unwrap()
+}
+
+/// Exponential decay y' = -y: the exact solution e^{-t} at t = 3.
+#[test]
+fn exponential_decay_matches_closed_form() {
+    let f = |_t: f64, y: &[f64; 1]| [-y[0]];
+    let y = integrate(&f, 0.0, [1.0], 3.0, tight()).unwrap();
+    // rtol 1e-13 per step over ~20 steps: global error well under 1e-12.
+    assert!((y[0] - (-3.0f64).exp()).abs() < 1e-12 * (-3.0f64).exp());
+}
+
+/// Harmonic oscillator: after one full period the state returns to its start, and the
+/// dense output matches cos t between steps.
+#[test]
+fn oscillator_period_and_dense_output() {
+    let f = |_t: f64, y: &[f64; 2]| [y[1], -y[0]];
+    let tp = 2.0 * std::f64::consts::PI;
+    let mut s = Dop853::new(&f, 0.0, [1.0, 0.0], tp, tight()).unwrap();
+    while s.t() < tp {
+        s.step(tp - s.t()).unwrap();
+        let tm = 0.5 * (s.t_old() + s.t());
+        let ym = s.interpolate(tm);
+        // 7th-order interpolant at rtol 1e-13: 1e-11 absolute is a loose bound.
+        assert!((ym[0] - tm.cos()).abs() < 1e-11, "t={tm}");
+    }
+    let y = s.y();
+    assert!((y[0] - 1.0).abs() < 1e-11 && y[1].abs() < 1e-11);
+}
+
+/// The event x = 0.5 on x' = 1 lies exactly at t = 0.5.
+#[test]
+fn event_on_linear_motion() {
+    let f = |_t: f64, _y: &[f64; 1]| [1.0];
+    let mut s = Dop853::new(&f, 0.0, [0.0], 10.0, tight()).unwrap();
+    let (te, ye) = s
+        .advance_to_event(|_t, y| y[0] - 0.5, Direction::Rising, 10.0)
+        .unwrap()
+        .unwrap();
+    // The solution is linear: the root is exact to a couple of ulps.
+    assert!((te - 0.5).abs() < 4.0 * f64::EPSILON);
+    assert!((ye[0] - 0.5).abs() < 4.0 * f64::EPSILON);
+}
+
+/// A start exactly on the event surface does not count as an event.
+#[test]
+fn event_starting_on_zero_waits_for_a_real_crossing() {
+    // y = sin t: g = y is 0 at t = 0 and falls through zero at t = π.
+    let f = |_t: f64, y: &[f64; 2]| [y[1], -y[0]];
+    let mut s = Dop853::new(&f, 0.0, [0.0, 1.0], 10.0, tight()).unwrap();
+    let (te, _) = s
+        .advance_to_event(|_t, y| y[0], Direction::Falling, 10.0)
+        .unwrap()
+        .unwrap();
+    assert!((te - std::f64::consts::PI).abs() < 1e-12);
+}
+
+/// A caller's step size replaces the heuristic one; a bad value is ignored.
+#[test]
+fn set_step_size_overrides_the_first_step() {
+    let f = |_t: f64, y: &[f64; 1]| [-y[0]];
+    let mut s = Dop853::new(&f, 0.0, [1.0], 3.0, tight()).unwrap();
+    let heuristic = s.step_size();
+    s.set_step_size(f64::NAN);
+    s.set_step_size(-1.0);
+    assert_eq!(s.step_size(), heuristic);
+    s.set_step_size(0.05);
+    s.step(f64::INFINITY).unwrap();
+    // err ≤ 1 at h = 0.05 for e^-t at 1e-13, so the first step is taken as given.
+    assert_eq!(s.t(), 0.05);
+    assert!((s.y()[0] - (-0.05f64).exp()).abs() < 1e-14);
+}
+
+/// Ideal projectile (x, y, vx, vy): the apex crossing vy = 0 lies at vy0/g and the
+/// landing y = 0 at 2 vy0/g, to a couple of ulps, with the state read there exact too.
+#[test]
+fn crossing_events_on_the_ideal_projectile() {
+    let g = 9.80665;
+    let f = move |_t: f64, y: &[f64; 4]| [y[2], y[3], 0.0, -g];
+    let (vx0, vy0) = (3.0, 4.0);
+    let t_end = 4.0 * vy0 / g;
+    let mut s =
+        Dop853::with_first_step(&f, 0.0, [0.0, 0.0, vx0, vy0], t_end, tight(), Some(0.1)).unwrap();
+    let (ta, apex) = s
+        .advance_to_crossing(3, 0.0, Direction::Falling, t_end)
+        .unwrap()
+        .unwrap();
+    assert!((ta / (vy0 / g) - 1.0).abs() < 1e-15, "apex {ta}");
+    assert!((apex[1] / (0.5 * vy0 * vy0 / g) - 1.0).abs() < 1e-15);
+    assert!(apex[3].abs() < 1e-15);
+    let (tl, land) = s
+        .advance_to_crossing(1, 0.0, Direction::Falling, t_end)
+        .unwrap()
+        .unwrap();
+    assert!((tl / (2.0 * vy0 / g) - 1.0).abs() < 1e-15, "landing {tl}");
+    assert!((land[0] / (vx0 * 2.0 * vy0 / g) - 1.0).abs() < 1e-15);
+    // vy = vy0 - g t summed over the steps and the dense output: a few ulps.
+    assert!((land[3] / -vy0 - 1.0).abs() < 1e-14);
+    // Steps aimed at the crossings: nothing rejected, no re-step.
+    assert_eq!(s.stats().rejected, 0);
+}
+
+/// A component crossing agrees with the same event given as a closure, on a curved
+/// solution (y = sin t crossing 0.5 upward at π/6), and a start on the crossing
+/// value waits for a real crossing.
+#[test]
+fn crossing_matches_general_event() {
+    let f = |_t: f64, y: &[f64; 2]| [y[1], -y[0]];
+    let mut a = Dop853::new(&f, 0.0, [0.0, 1.0], 10.0, tight()).unwrap();
+    let (ta, ya) = a
+        .advance_to_crossing(0, 0.5, Direction::Rising, 10.0)
+        .unwrap()
+        .unwrap();
+    assert!((ta - std::f64::consts::FRAC_PI_6).abs() < 1e-13, "{ta}");
+    assert!((ya[0] - 0.5).abs() < 1e-15 && (ya[1] - 0.75f64.sqrt()).abs() < 1e-13);
+    let mut b = Dop853::new(&f, 0.0, [0.0, 1.0], 10.0, tight()).unwrap();
+    let (tb, _) = b
+        .advance_to_crossing(0, 0.0, Direction::Falling, 10.0)
+        .unwrap()
+        .unwrap();
+    assert!((tb - std::f64::consts::PI).abs() < 1e-12, "{tb}");
+    // No crossing before t_end.
+    let mut c = Dop853::new(&f, 0.0, [0.0, 1.0], 1.0, tight()).unwrap();
+    assert_eq!(
+        c.advance_to_crossing(0, 2.0, Direction::Either, 1.0)
+            .unwrap(),
+        None
+    );
+}
+
+#[test]
+fn first_positive_root_cases() {
+    assert_eq!(first_positive_root(0.0, -2.0, 1.0), 0.5);
+    assert_eq!(first_positive_root(1.0, 0.0, 1.0), f64::INFINITY);
+    // (τ - 1)(τ - 3) = τ² - 4τ + 3
+    assert!((first_positive_root(1.0, -4.0, 3.0) - 1.0).abs() < 1e-15);
+    // (τ + 1)(τ - 2) = τ² - τ - 2
+    assert!((first_positive_root(1.0, -1.0, -2.0) - 2.0).abs() < 1e-15);
+}
+
+#[test]
+fn settings_reject_out_of_range_tolerance() {
+    let e = Settings::default().with_tolerance(0.0, 1e-10).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "integrator setting rtol must be in [1e-15, 1e-2], got 0"
+    );
+}
