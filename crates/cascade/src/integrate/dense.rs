@@ -29,16 +29,18 @@ impl<S: OdeSystem<Y>, Y: State> Dop853<'_, S, Y> {
             k[0].as_slice(),
         );
         let (f0, f1, f2) = (f0.as_mut_slice(), f1.as_mut_slice(), f2.as_mut_slice());
-        for i in 0..n {
+        // (y.len() rather than n: for an array it is a constant, so the loop unrolls.)
+        for i in 0..y.len() {
             let dy = y[i] - y0[i];
             f0[i] = dy;
             f1[i] = h * f_old[i] - dy;
             f2[i] = 2.0 * dy - h * (f_new[i] + f_old[i]);
         }
-        for (row, out) in co::D.iter().zip(rest.iter_mut()) {
+        for (r, row) in co::D.iter().enumerate() {
             let s = sum_terms(row, k);
-            for (o, si) in out.as_mut_slice().iter_mut().zip(s.as_slice()) {
-                *o = h * si;
+            let (s, out) = (s.as_slice(), rest[r].as_mut_slice());
+            for i in 0..s.len() {
+                out[i] = h * s[i];
             }
         }
         self.dense_ok = true;
