@@ -40,7 +40,7 @@
 //! the same quadrature in 40-digit arithmetic and checked against a Taylor ODE solver.
 
 use super::lanes::{self, Lanes, LANES};
-use super::Flight;
+use super::{Flight, FlightError};
 use std::sync::OnceLock;
 
 /// Node counts in use: LANES, 2·LANES, …, MAX_NODES, so every panel fills whole lane
@@ -119,8 +119,10 @@ struct Plan {
 }
 
 impl Plan {
+    /// The plan for a tolerance in [`TOLERANCE_RANGE`] (checked by
+    /// [`Hodograph::with_tolerance`]).
     fn new(tolerance: f64) -> Self {
-        let ln_tol = tolerance.clamp(1e-16, 1e-6).ln();
+        let ln_tol = tolerance.ln();
         let ln_fact = |m: usize| (1..=m).map(|i| (i as f64).ln()).sum::<f64>();
         let mut plan = Plan {
             grow_h: [0.0; RULES],
@@ -340,14 +342,30 @@ impl Integrand {
     }
 }
 
-/// The hodograph quadrature's accuracy settings.
+/// The hodograph quadrature's accuracy settings: [`Hodograph::default`] (tolerance
+/// 1e-14) or [`Hodograph::with_tolerance`], which rejects a tolerance outside
+/// [1e-16, 1e-6] with an error naming it.
+///
+/// ```
+/// use cascade::flight::Hodograph;
+/// let h = Hodograph::default();
+/// assert_eq!(h.tolerance(), 1e-14);
+/// let loose = Hodograph::default().with_tolerance(1e-8)?;
+/// // A 6 m/s throw at 50° with b = 0.0078 1/m: the two tolerances agree to ~1e-8.
+/// let (vx, vy) = (6.0 * 50f64.to_radians().cos(), 6.0 * 50f64.to_radians().sin());
+/// let (a, b) = (h.flight(9.80665, 0.0078, vx, vy), loose.flight(9.80665, 0.0078, vx, vy));
+/// assert!((a.flight_time_s / b.flight_time_s - 1.0).abs() < 1e-7);
+/// assert!(Hodograph::default().with_tolerance(1e-3).is_err());
+/// # Ok::<(), cascade::flight::FlightError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hodograph {
-    /// Target relative error of each integral (dimensionless, 1e-16..=1e-6; clamped to
-    /// that range). Default 1e-14: the flight quantities then agree with high-precision
-    /// references to about 1e-13 relative.
-    pub tolerance: f64,
+    tolerance: f64,
 }
+
+/// The tolerances [`Hodograph::with_tolerance`] takes: tighter than 1e-16 is below the
+/// rounding of the sums, looser than 1e-6 is beyond what the panel rules are made for.
+const TOLERANCE_RANGE: std::ops::RangeInclusive<f64> = 1e-16..=1e-6;
 
 impl Default for Hodograph {
     fn default() -> Self {
@@ -358,6 +376,26 @@ impl Default for Hodograph {
 }
 
 impl Hodograph {
+    /// The same quadrature with target relative error `tolerance` for each integral
+    /// (dimensionless). Valid range: [1e-16, 1e-6]; outside it (or NaN) an error names the
+    /// value. Default 1e-14: the flight quantities then agree with high-precision
+    /// references to about 1e-13 relative.
+    pub fn with_tolerance(self, tolerance: f64) -> Result<Self, FlightError> {
+        if !TOLERANCE_RANGE.contains(&tolerance) {
+            return Err(FlightError::InvalidParameter {
+                name: "hodograph tolerance",
+                value: tolerance,
+                range: "in [1e-16, 1e-6]",
+            });
+        }
+        Ok(Self { tolerance })
+    }
+
+    /// The target relative error of each integral.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
     /// The flight of a launch with horizontal velocity `vx` > 0 and vertical `vy` > 0
     /// (m/s), gravity g (m/s²) and quadratic drag rate b ≥ 0 (1/m).
     pub fn flight(&self, g: f64, b: f64, vx: f64, vy: f64) -> Flight {
@@ -939,7 +977,7 @@ mod tests {
     #[test]
     fn default_tolerance_matches_the_tightest_setting() {
         let fast = Hodograph::default();
-        let tight = Hodograph { tolerance: 1e-16 };
+        let tight = Hodograph::default().with_tolerance(1e-16).unwrap();
         let mut worst = 0.0f64;
         for &u0 in &[0.3, 1.0, 2.0, 4.5, 8.0, 12.0, 30.0] {
             for &th in &[0.1f64, 1.0, 10.0, 30.0, 50.0, 70.0, 85.0, 89.0, 89.9, 89.99] {
@@ -975,6 +1013,22 @@ mod tests {
             }
         }
         eprintln!("default vs 1e-16: worst relative difference {worst:e}");
+    }
+
+    /// A tolerance outside [1e-16, 1e-6] is rejected with its name, value and range
+    /// (it used to be clamped silently); the ends of the range are accepted.
+    #[test]
+    fn tolerance_out_of_range_is_an_error() {
+        for bad in [0.0, 1e-17, 2e-6, 1.0, f64::NAN, f64::INFINITY, -1e-10] {
+            let e = Hodograph::default().with_tolerance(bad).unwrap_err();
+            assert_eq!(
+                e.to_string(),
+                format!("hodograph tolerance must be in [1e-16, 1e-6], got {bad}")
+            );
+        }
+        for ok in [1e-16, 1e-14, 1e-6] {
+            assert_eq!(Hodograph::default().with_tolerance(ok).unwrap().tolerance(), ok);
+        }
     }
 
     /// The batched API gives bit-identical results to one flight at a time, for batch
