@@ -1027,7 +1027,10 @@ mod tests {
             );
         }
         for ok in [1e-16, 1e-14, 1e-6] {
-            assert_eq!(Hodograph::default().with_tolerance(ok).unwrap().tolerance(), ok);
+            assert_eq!(
+                Hodograph::default().with_tolerance(ok).unwrap().tolerance(),
+                ok
+            );
         }
     }
 

@@ -74,7 +74,7 @@ impl Settings {
             return Err(IntegrateError::InvalidSetting {
                 name: "max_steps",
                 value: 0.0,
-                range: ">= 1",
+                range: "[1, inf)",
             });
         }
         self.max_steps = max_steps;

@@ -154,3 +154,145 @@ fn settings_reject_out_of_range_tolerance() {
         "integrator setting rtol must be in [1e-15, 1e-2], got 0"
     );
 }
+
+/// The dynamic-size state runs the same arithmetic as the fixed-size one: a damped
+/// oscillator with an event gives bit-identical event times, states and work counts.
+#[test]
+fn vec_state_matches_array_state_bit_for_bit() {
+    let fa = |_t: f64, y: &[f64; 2]| [y[1], -y[0] - 0.1 * y[1]];
+    let fv = |_t: f64, y: &Vec<f64>| vec![y[1], -y[0] - 0.1 * y[1]];
+    let mut a = Dop853::new(&fa, 0.0, [1.0, 0.0], 20.0, tight()).unwrap();
+    let mut v = Dop853::new(&fv, 0.0, vec![1.0, 0.0], 20.0, tight()).unwrap();
+    for _ in 0..3 {
+        let (ta, ya) = a
+            .advance_to_event(|_t, y: &[f64; 2]| y[0], Direction::Either, 20.0)
+            .unwrap()
+            .unwrap();
+        let (tv, yv) = v
+            .advance_to_event(|_t, y: &Vec<f64>| y[0], Direction::Either, 20.0)
+            .unwrap()
+            .unwrap();
+        assert_eq!(ta.to_bits(), tv.to_bits());
+        assert_eq!(
+            ya.map(f64::to_bits).to_vec(),
+            yv.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+        );
+        let tm = 0.5 * (a.t_old() + a.t());
+        assert_eq!(
+            a.interpolate(tm)[1].to_bits(),
+            v.interpolate(tm)[1].to_bits()
+        );
+    }
+    let (ya, yv) = (a.advance_to(20.0).unwrap(), v.advance_to(20.0).unwrap());
+    assert_eq!(ya.to_vec(), yv);
+    assert_eq!(a.stats(), v.stats());
+}
+
+/// Stepping with events: y = sin t (y'' = -y) crosses zero at every multiple of π; the
+/// watch stays armed after each event, and samples taken inside each step from the dense
+/// output lie on sin t.
+#[test]
+fn step_watching_finds_successive_events_and_samples_inside_steps() {
+    let f = |_t: f64, y: &Vec<f64>| vec![y[1], -y[0]];
+    let mut rk = Dop853::new(&f, 0.0, vec![0.0, 1.0], 10.0, tight()).unwrap();
+    let mut watch = rk
+        .watch(|_t: f64, y: &Vec<f64>| y[0], Direction::Either)
+        .unwrap();
+    let mut events = vec![];
+    let mut next_sample = 0.05;
+    while rk.t() < 10.0 {
+        let te = rk.step_watching(&mut watch, 10.0 - rk.t()).unwrap();
+        while next_sample < rk.t() {
+            let y = rk.interpolate(next_sample);
+            // 7th-order interpolant at 1e-13: 1e-11 is a loose bound over 10 s.
+            assert!(
+                (y[0] - next_sample.sin()).abs() < 1e-11,
+                "t = {next_sample}"
+            );
+            next_sample += 0.05;
+        }
+        if let Some(te) = te {
+            let ye = rk.event_state(te);
+            events.push((te, ye[0]));
+        }
+    }
+    assert_eq!(events.len(), 3, "{events:?}");
+    for (k, (te, y0)) in events.iter().enumerate() {
+        // Global error of a dozen periods at 1e-13 per step: 1e-11 on the time.
+        assert!(
+            (te - (k + 1) as f64 * std::f64::consts::PI).abs() < 1e-11,
+            "{te}"
+        );
+        assert!(y0.abs() < 1e-11);
+    }
+}
+
+/// Bad input is a typed error naming what is wrong, never a panic.
+#[test]
+fn bad_input_is_an_error() {
+    let f = |_t: f64, y: &Vec<f64>| y.clone();
+    assert_eq!(
+        Dop853::new(&f, 0.0, vec![], 1.0, tight()).err(),
+        Some(IntegrateError::Dimension {
+            expected: 1,
+            got: 0
+        })
+    );
+    let short = |_t: f64, _y: &Vec<f64>| vec![1.0];
+    let e = Dop853::new(&short, 0.0, vec![1.0, 2.0], 1.0, tight())
+        .err()
+        .unwrap();
+    assert_eq!(
+        e,
+        IntegrateError::Dimension {
+            expected: 2,
+            got: 1
+        }
+    );
+    // A system that changes length later: the step fails as non-finite, no panic.
+    let later = |t: f64, y: &Vec<f64>| if t > 0.5 { vec![1.0] } else { y.clone() };
+    let e = integrate(&later, 0.0, vec![1.0, 2.0], 1.0, tight()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            IntegrateError::NonFinite { .. } | IntegrateError::StepUnderflow { .. }
+        ),
+        "{e}"
+    );
+    let g = |_t: f64, y: &[f64; 2]| [y[1], -y[0]];
+    for h0 in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let e = Dop853::with_first_step(&g, 0.0, [1.0, 0.0], 1.0, tight(), Some(h0))
+            .err()
+            .unwrap();
+        assert!(
+            e.to_string()
+                .starts_with("integrator setting first step h0 must be in (0, inf)"),
+            "{e}"
+        );
+    }
+    let mut rk = Dop853::new(&g, 0.0, [1.0, 0.0], 1.0, tight()).unwrap();
+    assert_eq!(
+        rk.advance_to_crossing(2, 0.0, Direction::Either, 1.0).err(),
+        Some(IntegrateError::ComponentOutOfRange {
+            component: 2,
+            len: 2
+        })
+    );
+    assert_eq!(
+        Dop853::new(&g, f64::NAN, [1.0, 0.0], 1.0, tight()).err(),
+        Some(IntegrateError::BadInitialState)
+    );
+    assert_eq!(
+        Settings::default()
+            .with_max_steps(0)
+            .unwrap_err()
+            .to_string(),
+        "integrator setting max_steps must be in [1, inf), got 0"
+    );
+    // max_steps is honoured: 3 steps cannot cover 100 periods.
+    let few = Settings::default().with_max_steps(3).unwrap();
+    assert!(matches!(
+        integrate(&g, 0.0, [1.0, 0.0], 600.0, few),
+        Err(IntegrateError::TooManySteps { steps: 3, .. })
+    ));
+}

@@ -55,7 +55,7 @@ pub enum ExprError {
 }
 
 /// A built-in function.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Func {
     /// Square root.
     Sqrt,
@@ -94,7 +94,7 @@ impl Func {
 }
 
 /// A binary operator.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BinOp {
     /// +
     Add,
@@ -421,64 +421,83 @@ impl Expr {
             Expr::Neg(e) => -e.eval(vars)?,
             Expr::Bin(op, a, b, col) => {
                 let x = a.eval(vars)?;
-                match op {
-                    BinOp::Add => x + b.eval(vars)?,
-                    BinOp::Sub => x - b.eval(vars)?,
-                    BinOp::Mul => x * b.eval(vars)?,
-                    BinOp::Div => {
-                        let y = b.eval(vars)?;
-                        if y.re() == 0.0 {
-                            return eval_err("division by zero", *col);
-                        }
-                        x / y
-                    }
-                    BinOp::Pow => match b.as_ref() {
-                        Expr::Num(n) if n.fract() == 0.0 && n.abs() <= i32::MAX as f64 => {
-                            if *n < 0.0 && x.re() == 0.0 {
-                                return eval_err("zero to a negative power", *col);
-                            }
-                            x.powi(*n as i32)
-                        }
-                        Expr::Num(n) => {
-                            if x.re() < 0.0 {
-                                return eval_err("non-integer power of a negative number", *col);
-                            }
-                            x.powf(*n)
-                        }
-                        _ => {
-                            let y = b.eval(vars)?;
-                            if x.re() <= 0.0 {
-                                return eval_err("a variable power needs a positive base", *col);
-                            }
-                            x.powd(y)
-                        }
-                    },
+                match (op, b.as_ref()) {
+                    (BinOp::Pow, Expr::Num(n)) => power_of_number(x, *n, *col)?,
+                    _ => binary(*op, x, b.eval(vars)?, *col)?,
                 }
             }
-            Expr::Call(f, a, col) => {
-                let x = a.eval(vars)?;
-                match f {
-                    Func::Sqrt => {
-                        if x.re() < 0.0 {
-                            return eval_err("square root of a negative number", *col);
-                        }
-                        x.sqrt()
-                    }
-                    Func::Sin => x.sin(),
-                    Func::Cos => x.cos(),
-                    Func::Tan => x.tan(),
-                    Func::Exp => x.exp(),
-                    Func::Ln => {
-                        if x.re() <= 0.0 {
-                            return eval_err("logarithm of a non-positive number", *col);
-                        }
-                        x.ln()
-                    }
-                    Func::Abs => x.abs(),
-                }
-            }
+            Expr::Call(f, a, col) => call(*f, a.eval(vars)?, *col)?,
         })
     }
+}
+
+/// x op y, for every operator but a power whose exponent is a number
+/// ([`power_of_number`]); `col` is the operator's column, for the error.
+pub(super) fn binary<D: DualNum<Primitive = f64>>(
+    op: BinOp,
+    x: D,
+    y: D,
+    col: usize,
+) -> Result<D, ExprError> {
+    Ok(match op {
+        BinOp::Add => x + y,
+        BinOp::Sub => x - y,
+        BinOp::Mul => x * y,
+        BinOp::Div => {
+            if y.re() == 0.0 {
+                return eval_err("division by zero", col);
+            }
+            x / y
+        }
+        BinOp::Pow => {
+            if x.re() <= 0.0 {
+                return eval_err("a variable power needs a positive base", col);
+            }
+            x.powd(y)
+        }
+    })
+}
+
+/// x^n for a number n (an integer power where n is a whole number).
+pub(super) fn power_of_number<D: DualNum<Primitive = f64>>(
+    x: D,
+    n: f64,
+    col: usize,
+) -> Result<D, ExprError> {
+    if n.fract() == 0.0 && n.abs() <= i32::MAX as f64 {
+        if n < 0.0 && x.re() == 0.0 {
+            return eval_err("zero to a negative power", col);
+        }
+        Ok(x.powi(n as i32))
+    } else {
+        if x.re() < 0.0 {
+            return eval_err("non-integer power of a negative number", col);
+        }
+        Ok(x.powf(n))
+    }
+}
+
+/// f(x); `col` is the function's column, for the error.
+pub(super) fn call<D: DualNum<Primitive = f64>>(f: Func, x: D, col: usize) -> Result<D, ExprError> {
+    Ok(match f {
+        Func::Sqrt => {
+            if x.re() < 0.0 {
+                return eval_err("square root of a negative number", col);
+            }
+            x.sqrt()
+        }
+        Func::Sin => x.sin(),
+        Func::Cos => x.cos(),
+        Func::Tan => x.tan(),
+        Func::Exp => x.exp(),
+        Func::Ln => {
+            if x.re() <= 0.0 {
+                return eval_err("logarithm of a non-positive number", col);
+            }
+            x.ln()
+        }
+        Func::Abs => x.abs(),
+    })
 }
 
 /// Prints the expression fully parenthesised, so that it parses back to the same tree.

@@ -31,6 +31,7 @@
 //! The n balls of the cascade are the same reference solution in the shifted time
 //! τ = t - t_{k,m} (eqs. 45-51, 58): see [`PointBall`] and the tests.
 
+mod dag;
 pub mod expr;
 
 use crate::integrate::{Direction, Dop853, IntegrateError, OdeSystem, Settings};
@@ -553,11 +554,13 @@ impl System for Pendulum {
 }
 
 /// A system written in the expression language: coordinates, L, optional D, parameters.
+/// L and D are evaluated with their common subexpressions shared (same values as
+/// evaluating the parsed trees, fewer operations).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExprSystem {
     coords: Vec<String>,
-    lagrangian: expr::Expr,
-    dissipation: Option<expr::Expr>,
+    lagrangian: dag::Dag,
+    dissipation: Option<dag::Dag>,
     params: Vec<f64>,
 }
 
@@ -582,8 +585,10 @@ impl ExprSystem {
         let names = Self::names(coords, params);
         Ok(Self {
             coords: coords.to_vec(),
-            lagrangian: expr::parse(lagrangian, &names)?,
-            dissipation: dissipation.map(|d| expr::parse(d, &names)).transpose()?,
+            lagrangian: dag::Dag::new(&expr::parse(lagrangian, &names)?),
+            dissipation: dissipation
+                .map(|d| expr::parse(d, &names).map(|e| dag::Dag::new(&e)))
+                .transpose()?,
             params: params.iter().map(|(_, v)| *v).collect(),
         })
     }
