@@ -18,6 +18,16 @@
 //! A parse error names the column (1-based) where it happened; evaluation fails with a
 //! message for division by zero, the square root or logarithm of a non-positive number,
 //! and a non-integer power of a negative base.
+//!
+//! ```
+//! use cascade::lagrange::expr::parse;
+//! let names = ["x".to_string(), "x_dot".to_string()];
+//! let e = parse("0.5*x_dot^2 - cos(x)", &names)?;
+//! assert_eq!(e.eval::<f64>(&[0.0, 2.0])?, 1.0);
+//! assert_eq!(parse("1/x", &names)?.eval::<f64>(&[0.0, 0.0]).unwrap_err().to_string(),
+//!            "division by zero at column 2");
+//! # Ok::<(), cascade::lagrange::expr::ExprError>(())
+//! ```
 
 use num_dual::DualNum;
 use std::fmt;

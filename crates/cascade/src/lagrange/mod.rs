@@ -21,8 +21,10 @@
 //! user writes L and D once, as generic code ([`System`]) or in the expression language
 //! ([`expr`], [`ExprSystem`]). M is factorised by LU with partial pivoting; a singular M
 //! (no kinetic energy in some coordinate) is an error. The first-order system
-//! (q, q̇)' = (q̇, q̈) is integrated with the project's Dormand-Prince 8(5,3) integrator,
-//! with an optional stop event.
+//! (q, q̇)' = (q̇, q̈), of any size up to [`MAX_COORDINATES`] coordinates, is integrated
+//! with the project's Dormand-Prince 8(5,3) integrator on a run-time-sized state, by its
+//! stepping with events: samples come from each step's dense output, and the optional
+//! stop event from the integrator's event finder.
 //!
 //! The paper's system (§2.5): the planar ball L = ½m(ẋ² + ẏ²) - mgy (eqs. 36-39) gives
 //! ẍ = 0, ÿ = -g (eqs. 41-44; the paper's intermediate ∂L/∂y = mg has the wrong sign,
@@ -30,6 +32,16 @@
 //! λ = c/m; with D = (k/3)(ẋ² + ẏ²)^{3/2} the quadratic drag equations (24-25), b = k/m.
 //! The n balls of the cascade are the same reference solution in the shifted time
 //! τ = t - t_{k,m} (eqs. 45-51, 58): see [`PointBall`] and the tests.
+//!
+//! ```
+//! use cascade::lagrange::{accelerations, ExprSystem};
+//! // A pendulum of length l in the expression language: θ̈ = -(g/l) sin θ.
+//! let params = [("l".to_string(), 0.5), ("g".to_string(), 9.80665)];
+//! let p = ExprSystem::new(&["th".to_string()], "0.5*l^2*th_dot^2 + g*l*cos(th)", None, &params)?;
+//! let a = accelerations(&p, 0.0, &[0.3], &[0.0])?;
+//! assert!((a[0] + 9.80665 / 0.5 * 0.3f64.sin()).abs() < 1e-13);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod dag;
 pub mod expr;
@@ -241,7 +253,9 @@ pub struct Sample {
 /// How a run ended.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {
-    /// Samples at the requested spacing, then the final state.
+    /// Samples at the requested spacing strictly before the run's end (t = 0, dt, 2dt,
+    /// …), then, when the event stopped the run, the state at the event (a run that
+    /// reaches its end time has its final state in `last` only).
     pub samples: Vec<Sample>,
     /// The final state.
     pub last: Sample,
