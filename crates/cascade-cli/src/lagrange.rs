@@ -1,5 +1,6 @@
 //! `cascade lagrange`: equations of motion from a Lagrangian written on the command line.
 
+use crate::flags::named;
 use crate::model_flags::check_flag;
 use crate::outln;
 use crate::UserError;
@@ -8,6 +9,7 @@ use cascade::lagrange::expr::{parse_condition, ExprError};
 use cascade::lagrange::{
     accelerations, simulate, ExprSystem, PointBall, RunSettings, MAX_COORDINATES,
 };
+use cascade::param::Param;
 use clap::{Args, ValueEnum};
 use serde_json::{json, Map, Value};
 
@@ -104,6 +106,12 @@ pub struct LagrangeArgs {
     #[arg(long)]
     pub check: bool,
 }
+
+/// Both tolerances are set by --tolerance.
+const TOLERANCE_FLAG: &[(Param, &str)] = &[
+    (Param::RelativeTolerance, "--tolerance"),
+    (Param::AbsoluteTolerance, "--tolerance"),
+];
 
 fn expr_error(flag: &str, src: &str, e: ExprError) -> UserError {
     let col = match &e {
@@ -250,8 +258,9 @@ pub fn run(a: LagrangeArgs) -> Result<(), UserError> {
             )));
         }
     }
-    let t_end = check_flag("--t-end", a.t_end, a.t_end > 0.0, "> 0 s and finite")?;
-    let step = check_flag("--step", a.step, a.step > 0.0, "> 0 s and finite")?;
+    // The library's ranges, reported under these flags (flags::FLAGS).
+    let t_end = Param::EndTime.check(a.t_end)?;
+    let step = Param::SampleStep.check(a.step)?;
     if t_end / step > 1e7 {
         return Err(UserError(format!(
             "--t-end / --step asks for {} samples; at most 10 000 000",
@@ -290,18 +299,12 @@ pub fn run(a: LagrangeArgs) -> Result<(), UserError> {
             },
         )
     });
-    let tol = check_flag(
-        "--tolerance",
-        a.tolerance,
-        (1e-15..=1e-2).contains(&a.tolerance),
-        "in [1e-15, 1e-2]",
-    )?;
     let settings = RunSettings {
         t_end,
         sample_dt: step,
         integrator: Settings::default()
-            .with_tolerance(tol, tol)
-            .map_err(|e| UserError(format!("--tolerance: {e}")))?,
+            .with_tolerance(a.tolerance, a.tolerance)
+            .map_err(|e| named(e, TOLERANCE_FLAG))?,
     };
     let tr = simulate(&sys, &q0, &qd0, settings, event)?;
     if let Some(e) = eval_error.borrow_mut().take() {

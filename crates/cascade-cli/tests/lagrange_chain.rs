@@ -144,11 +144,14 @@ fn coordinate_bound_and_tolerance_flag() {
             bad,
         ]);
         assert_eq!(out.status.code(), Some(2), "{bad}");
-        assert!(
-            stderr(&out).contains("--tolerance must be in [1e-15, 1e-2], got"),
-            "{bad}: {}",
-            stderr(&out)
+        // The library's range (relative tolerance), under this command's flag.
+        let msg = format!(
+            "--tolerance must be {}, got",
+            cascade::param::Param::RelativeTolerance
+                .range()
+                .describe("")
         );
+        assert!(stderr(&out).contains(&msg), "{bad}: {}", stderr(&out));
     }
     // A free particle x = v t is exact at any tolerance: x(1) = 2 at a loose 1e-6.
     let out = cascade(&[

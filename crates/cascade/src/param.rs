@@ -226,10 +226,19 @@ params! {
     Threads => "number of threads", "", Range::new(1.0, true, 4096.0, true).whole();
     /// Relative tolerance of a numerical method.
     RelativeTolerance => "relative tolerance", "", Range::new(1e-15, true, 1e-2, true);
-    /// Absolute tolerance of a numerical method.
-    AbsoluteTolerance => "absolute tolerance", "", Range::at_least(0.0);
+    /// Absolute tolerance of a numerical method (0 would leave a component that stays
+    /// 0 without an error scale).
+    AbsoluteTolerance => "absolute tolerance", "", Range::new(1e-15, true, 1e-2, true);
     /// Largest step of an integrator.
     MaxStep => "largest step", "s", Range::new(0.0, false, f64::INFINITY, true);
+    /// Most steps (accepted and rejected) an integration may take.
+    MaxSteps => "most integrator steps", "", Range::at_least(1.0).whole();
+    /// First trial step of an integrator.
+    FirstStep => "first step", "s", Range::above(0.0);
+    /// Target relative error of each integral of the hodograph quadrature.
+    HodographTolerance => "hodograph tolerance", "", Range::new(1e-16, true, 1e-6, true);
+    /// Number of generalized coordinates of a Lagrangian system.
+    Coordinates => "number of coordinates", "", Range::new(1.0, true, 256.0, true).whole();
     /// Integration end time.
     EndTime => "end time", "s", Range::above(0.0);
     /// Sample spacing of a trajectory or schedule.

@@ -10,6 +10,7 @@ use cascade::lagrange::{
     accelerations, derive, energy, simulate, ExprSystem, LagrangeError, Pendulum, PointBall,
     PolarBall, RunSettings, System, MAX_COORDINATES,
 };
+use cascade::param::Param;
 use num_dual::DualNum;
 use proptest::prelude::*;
 
@@ -413,8 +414,14 @@ fn too_many_coordinates_is_an_error() {
         integrator: Settings::default(),
     };
     let e = simulate(&chain, &z, &z, settings, None).unwrap_err();
+    let LagrangeError::Param(p) = e else {
+        panic!("{e:?}")
+    };
+    assert_eq!((p.parameter, p.value), (Param::Coordinates, 257.0));
     assert_eq!(
         e.to_string(),
-        "number of coordinates must be in 1..=256, got 257"
+        "number of coordinates must be in [1, 256], got 257"
     );
+    // The constant and the parameter's range are the same bound.
+    assert_eq!(Param::Coordinates.range().max, MAX_COORDINATES as f64);
 }

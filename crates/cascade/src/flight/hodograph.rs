@@ -41,6 +41,7 @@
 
 use super::lanes::{self, Lanes, LANES};
 use super::{Flight, FlightError};
+use crate::param::Param;
 use std::sync::OnceLock;
 
 /// Node counts in use: LANES, 2·LANES, …, MAX_NODES, so every panel fills whole lane
@@ -119,7 +120,7 @@ struct Plan {
 }
 
 impl Plan {
-    /// The plan for a tolerance in [`TOLERANCE_RANGE`] (checked by
+    /// The plan for a tolerance in the range of `Param::HodographTolerance` (checked by
     /// [`Hodograph::with_tolerance`]).
     fn new(tolerance: f64) -> Self {
         let ln_tol = tolerance.ln();
@@ -363,10 +364,6 @@ pub struct Hodograph {
     tolerance: f64,
 }
 
-/// The tolerances [`Hodograph::with_tolerance`] takes: tighter than 1e-16 is below the
-/// rounding of the sums, looser than 1e-6 is beyond what the panel rules are made for.
-const TOLERANCE_RANGE: std::ops::RangeInclusive<f64> = 1e-16..=1e-6;
-
 impl Default for Hodograph {
     fn default() -> Self {
         Self {
@@ -380,15 +377,12 @@ impl Hodograph {
     /// (dimensionless). Valid range: [1e-16, 1e-6]; outside it (or NaN) an error names the
     /// value. Default 1e-14: the flight quantities then agree with high-precision
     /// references to about 1e-13 relative.
+    /// Tighter than 1e-16 is below the rounding of the sums, looser than 1e-6 beyond
+    /// what the panel rules are made for ([`Param::HodographTolerance`]).
     pub fn with_tolerance(self, tolerance: f64) -> Result<Self, FlightError> {
-        if !TOLERANCE_RANGE.contains(&tolerance) {
-            return Err(FlightError::InvalidParameter {
-                name: "hodograph tolerance",
-                value: tolerance,
-                range: "in [1e-16, 1e-6]",
-            });
-        }
-        Ok(Self { tolerance })
+        Ok(Self {
+            tolerance: Param::HodographTolerance.check(tolerance)?,
+        })
     }
 
     /// The target relative error of each integral.
@@ -1019,11 +1013,21 @@ mod tests {
     /// (it used to be clamped silently); the ends of the range are accepted.
     #[test]
     fn tolerance_out_of_range_is_an_error() {
+        use crate::flight::FlightError;
+        use crate::param::Param;
         for bad in [0.0, 1e-17, 2e-6, 1.0, f64::NAN, f64::INFINITY, -1e-10] {
             let e = Hodograph::default().with_tolerance(bad).unwrap_err();
+            let FlightError::Param(p) = e else {
+                panic!("{e:?}")
+            };
+            assert_eq!(p.parameter, Param::HodographTolerance);
+            assert!(p.value == bad || bad.is_nan());
             assert_eq!(
                 e.to_string(),
-                format!("hodograph tolerance must be in [1e-16, 1e-6], got {bad}")
+                format!(
+                    "hodograph tolerance must be {}, got {bad}",
+                    Param::HodographTolerance.range().describe("")
+                )
             );
         }
         for ok in [1e-16, 1e-14, 1e-6] {

@@ -1,5 +1,6 @@
 //! The integrator's settings, errors and work counts.
 
+use crate::param::{Param, ParamError};
 use thiserror::Error;
 
 /// Settings of the integrator: [`Settings::default`] and the validating setters, which
@@ -39,44 +40,28 @@ impl Default for Settings {
 
 impl Settings {
     /// Sets both tolerances. Valid range: 1e-15 ≤ tol ≤ 1e-2 (tighter than 1e-15 cannot be
-    /// met in double precision).
+    /// met in double precision; [`Param::RelativeTolerance`], [`Param::AbsoluteTolerance`]).
     pub fn with_tolerance(mut self, rtol: f64, atol: f64) -> Result<Self, IntegrateError> {
-        for (name, v) in [("rtol", rtol), ("atol", atol)] {
-            if !(1e-15..=1e-2).contains(&v) {
-                return Err(IntegrateError::InvalidSetting {
-                    name,
-                    value: v,
-                    range: "[1e-15, 1e-2]",
-                });
-            }
-        }
-        self.rtol = rtol;
-        self.atol = atol;
+        self.rtol = Param::RelativeTolerance.check(rtol)?;
+        self.atol = Param::AbsoluteTolerance.check(atol)?;
         Ok(self)
     }
 
-    /// Sets the largest step, in the unit of t. Valid range: > 0 (may be infinite).
+    /// Sets the largest step, in the unit of t. Valid range: > 0, and may be infinite
+    /// ([`Param::MaxStep`]).
     pub fn with_max_step(mut self, max_step: f64) -> Result<Self, IntegrateError> {
-        if max_step.is_nan() || max_step <= 0.0 {
-            return Err(IntegrateError::InvalidSetting {
-                name: "max_step",
-                value: max_step,
-                range: "(0, inf]",
-            });
-        }
-        self.max_step = max_step;
+        self.max_step = if max_step == f64::INFINITY {
+            max_step
+        } else {
+            Param::MaxStep.check(max_step)?
+        };
         Ok(self)
     }
 
-    /// Sets the most accepted plus rejected steps before giving up. Valid range: ≥ 1.
+    /// Sets the most accepted plus rejected steps before giving up. Valid range: ≥ 1
+    /// ([`Param::MaxSteps`]).
     pub fn with_max_steps(mut self, max_steps: usize) -> Result<Self, IntegrateError> {
-        if max_steps == 0 {
-            return Err(IntegrateError::InvalidSetting {
-                name: "max_steps",
-                value: 0.0,
-                range: "[1, inf)",
-            });
-        }
+        Param::MaxSteps.check(max_steps as f64)?;
         self.max_steps = max_steps;
         Ok(self)
     }
@@ -116,15 +101,8 @@ impl Settings {
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum IntegrateError {
     /// A setting is out of its range.
-    #[error("integrator setting {name} must be in {range}, got {value}")]
-    InvalidSetting {
-        /// The setting's name.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// The valid range.
-        range: &'static str,
-    },
+    #[error("{0}")]
+    Param(#[from] ParamError),
     /// The step count reached `max_steps`.
     #[error("integration stopped after {steps} steps at t = {t} without reaching its end")]
     TooManySteps {

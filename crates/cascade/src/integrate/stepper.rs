@@ -5,6 +5,7 @@ use super::coefficients as co;
 use super::settings::{IntegrateError, Settings, Stats};
 use super::state::{all_finite, State};
 use super::system::{combo, eval, sum_terms, OdeSystem};
+use crate::param::Param;
 
 const SAFETY: f64 = 0.9;
 pub(super) const MIN_FACTOR: f64 = 0.2;
@@ -176,7 +177,8 @@ impl<'s, S: OdeSystem<Y>, Y: State> Dop853<'s, S, Y> {
     /// As [`Dop853::new`], but with `Some(h0)` the first trial step is h0 (magnitude,
     /// capped at the largest step) instead of the generic starting heuristic, which saves
     /// the heuristic's evaluation of f: for a caller that knows the problem's time scale.
-    /// `None` is [`Dop853::new`]. An h0 that is not finite and > 0 is an error.
+    /// `None` is [`Dop853::new`]. An h0 that is not finite and > 0 is an error
+    /// ([`Param::FirstStep`]).
     pub fn with_first_step(
         sys: &'s S,
         t0: f64,
@@ -186,13 +188,7 @@ impl<'s, S: OdeSystem<Y>, Y: State> Dop853<'s, S, Y> {
         h0: Option<f64>,
     ) -> Result<Self, IntegrateError> {
         if let Some(h0) = h0 {
-            if !(h0.is_finite() && h0 > 0.0) {
-                return Err(IntegrateError::InvalidSetting {
-                    name: "first step h0",
-                    value: h0,
-                    range: "(0, inf)",
-                });
-            }
+            Param::FirstStep.check(h0)?;
         }
         let n = y0.as_slice().len();
         if n == 0 {

@@ -149,10 +149,31 @@ fn first_positive_root_cases() {
 #[test]
 fn settings_reject_out_of_range_tolerance() {
     let e = Settings::default().with_tolerance(0.0, 1e-10).unwrap_err();
+    let IntegrateError::Param(p) = e else {
+        panic!("{e:?}")
+    };
     assert_eq!(
-        e.to_string(),
-        "integrator setting rtol must be in [1e-15, 1e-2], got 0"
+        (p.parameter, p.value),
+        (crate::param::Param::RelativeTolerance, 0.0)
     );
+    assert!(
+        e.to_string().starts_with("relative tolerance must be in ["),
+        "{e}"
+    );
+    let e = Settings::default().with_tolerance(1e-10, 0.5).unwrap_err();
+    assert!(
+        e.to_string().starts_with("absolute tolerance must be in ["),
+        "{e}"
+    );
+    assert!(e.to_string().ends_with("got 0.5"), "{e}");
+    // An unbounded largest step is valid (the default); zero or NaN is not.
+    assert_eq!(
+        Settings::default().with_max_step(f64::INFINITY).unwrap(),
+        Settings::default()
+    );
+    for bad in [0.0, -1.0, f64::NAN] {
+        assert!(Settings::default().with_max_step(bad).is_err(), "{bad}");
+    }
 }
 
 /// The dynamic-size state runs the same arithmetic as the fixed-size one: a damped
@@ -266,7 +287,7 @@ fn bad_input_is_an_error() {
             .unwrap();
         assert!(
             e.to_string()
-                .starts_with("integrator setting first step h0 must be in (0, inf)"),
+                .starts_with("first step must be > 0 s and finite, got"),
             "{e}"
         );
     }
@@ -287,7 +308,7 @@ fn bad_input_is_an_error() {
             .with_max_steps(0)
             .unwrap_err()
             .to_string(),
-        "integrator setting max_steps must be in [1, inf), got 0"
+        "most integrator steps must be a whole number >= 1, got 0"
     );
     // max_steps is honoured: 3 steps cannot cover 100 periods.
     let few = Settings::default().with_max_steps(3).unwrap();

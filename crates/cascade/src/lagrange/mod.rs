@@ -47,6 +47,7 @@ mod dag;
 pub mod expr;
 
 use crate::integrate::{Direction, Dop853, IntegrateError, OdeSystem, Settings};
+use crate::param::{Param, ParamError};
 use nalgebra::{DMatrix, DVector};
 use num_dual::{gradient, hessian, DualNum};
 use thiserror::Error;
@@ -75,15 +76,8 @@ pub enum LagrangeError {
     #[error(transparent)]
     Integrate(#[from] IntegrateError),
     /// A parameter is out of range.
-    #[error("{name} must be {range}, got {value}")]
-    InvalidParameter {
-        /// Its name.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// The valid range.
-        range: &'static str,
-    },
+    #[error("{0}")]
+    Param(#[from] ParamError),
 }
 
 /// A mechanical system: L, D and Q, written once for any number type.
@@ -268,6 +262,7 @@ pub struct Trajectory {
 /// (2n + 1)² second derivatives each (2 MB apiece at n = 256), so the cost of one
 /// evaluation grows as n² per operation of L; beyond a few hundred coordinates the
 /// engine is the wrong tool rather than merely slow.
+/// (The range of [`Param::Coordinates`].)
 pub const MAX_COORDINATES: usize = 256;
 
 /// An event: g(t, q, q̇) crossing zero in a direction.
@@ -386,7 +381,8 @@ fn run<S: System>(
 
 /// Integrates the system from (q0, q̇0) at t = 0 until `settings.t_end` or until the
 /// event fires, with samples every `settings.sample_dt` (the integrator's steps are
-/// capped at that spacing). Any number of coordinates from 1 to [`MAX_COORDINATES`].
+/// capped at that spacing). Any number of coordinates from 1 to [`MAX_COORDINATES`];
+/// an out-of-range count, end time or spacing is a [`LagrangeError::Param`].
 ///
 /// ```
 /// use cascade::integrate::{Direction, Settings};
@@ -409,29 +405,11 @@ pub fn simulate<S: System>(
     event: Option<(EventFn<'_>, Direction)>,
 ) -> Result<Trajectory, LagrangeError> {
     let n = sys.dof();
-    if !(1..=MAX_COORDINATES).contains(&n) {
-        return Err(LagrangeError::InvalidParameter {
-            name: "number of coordinates",
-            value: n as f64,
-            range: "in 1..=256",
-        });
-    }
+    Param::Coordinates.check(n as f64)?;
     check_len(n, q0.len())?;
     check_len(n, qd0.len())?;
-    if !(settings.t_end.is_finite() && settings.t_end > 0.0) {
-        return Err(LagrangeError::InvalidParameter {
-            name: "end time (s)",
-            value: settings.t_end,
-            range: "> 0 and finite",
-        });
-    }
-    if !(settings.sample_dt.is_finite() && settings.sample_dt > 0.0) {
-        return Err(LagrangeError::InvalidParameter {
-            name: "sample spacing (s)",
-            value: settings.sample_dt,
-            range: "> 0 and finite",
-        });
-    }
+    Param::EndTime.check(settings.t_end)?;
+    Param::SampleStep.check(settings.sample_dt)?;
     run(sys, q0, qd0, settings, event)
 }
 
