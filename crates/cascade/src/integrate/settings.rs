@@ -75,8 +75,7 @@ impl Settings {
         self
     }
 
-    /// Relative tolerance per component (dimensionless). Default 1e-12 (the
-    /// quadratic-drag reference flights then agree to 5e-12).
+    /// Relative tolerance per component (dimensionless). Default 1e-12.
     pub fn rtol(&self) -> f64 {
         self.rtol
     }

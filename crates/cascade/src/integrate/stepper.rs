@@ -20,8 +20,8 @@ const LOG2_SAFETY: f64 = -0.152_003_093_445_049_3;
 /// `log_err_old` = log2 of the previous accepted step's (both floored at log2 1e-4): the
 /// PI controller h_new = h · 0.9 · err^(-1/8) · err_old^(1/16) (Gustafsson; Hairer &
 /// Wanner II, IV.2). The memory term damps the plain controller's overshoot when the
-/// error grows from step to step (here toward the apex of a steep throw), which otherwise
-/// costs a rejected step of 12 evaluations every few steps.
+/// error grows from step to step, which otherwise costs a rejected step of 12
+/// evaluations every few steps.
 ///
 /// The next step's first stage waits for this factor, so it is formed in the log domain
 /// with short polynomials ([`fast_log2`], [`fast_exp2`], relative error ~1e-5 in the
