@@ -128,9 +128,11 @@ impl<S: OdeSystem<Y>, Y: State> Dop853<'_, S, Y> {
     /// y_i, f_i and the last step's change in f_i, so the crossing lies near the step's
     /// end, where the dense output is as accurate as the step.
     ///
-    /// The root is found on the dense output by a bracketing Anderson-Björck iteration
-    /// (with Newton steps for a crossing) that stops when the bracket is one ulp wide or
-    /// g is exactly zero.
+    /// The root is found on the dense output of the step by the one event finder: for a
+    /// general g, Brent's method ([`crate::roots::brent`]) to a bracket of a few ulps;
+    /// for a crossing, whose derivative f_i is known, Newton steps kept inside the
+    /// bracket (Anderson-Björck false position where a Newton step would leave it) until
+    /// the bracket is one ulp wide. A point where g is exactly zero is the root as it is.
     #[inline]
     pub fn step_watching<E: Event<Y>>(
         &mut self,
@@ -173,7 +175,7 @@ impl<S: OdeSystem<Y>, Y: State> Dop853<'_, S, Y> {
                         self.build_dense();
                     }
                     let slope_b = self.f.as_slice()[i];
-                    self.locate(
+                    self.locate_with_slope(
                         |me: &mut Self, c| {
                             let (v, d) = me.interpolate_component(i, c);
                             (v - value, d)
@@ -186,10 +188,9 @@ impl<S: OdeSystem<Y>, Y: State> Dop853<'_, S, Y> {
                 None => {
                     let event = &watch.event;
                     self.locate(
-                        |me: &mut Self, c| (event.value(c, &me.interpolate(c)), f64::NAN),
+                        |me: &mut Self, c| event.value(c, &me.interpolate(c)),
                         g_old,
                         g_new,
-                        f64::NAN,
                     )
                 }
             };
@@ -246,36 +247,66 @@ impl<S: OdeSystem<Y>, Y: State> Dop853<'_, S, Y> {
     ) -> Result<Option<(f64, Y)>, IntegrateError> {
         while (t_end - self.t) * self.direction > 0.0 {
             if let Some(te) = self.step_watching(watch, t_end - self.t)? {
-                return Ok(Some((te, self.event_state(te))));
+                return Ok(Some((te, self.event_state(watch, te))));
             }
         }
         Ok(None)
     }
 
-    /// The state at an event time te inside the last step. Near the step's end the dense
-    /// output agrees with the step's own solution to O((t - te)²) (it matches y and f
-    /// there), so it is used as it is; elsewhere one Runge-Kutta step from the start of the
-    /// step straight to te ([`Dop853::restep_to`]) gives step accuracy.
-    pub fn event_state(&mut self, te: f64) -> Y {
+    /// The state at the time te of `watch`'s event inside the last step (as returned by
+    /// [`Dop853::step_watching`]). For a general event it is re-computed by one
+    /// Runge-Kutta step from the start of the step straight to te
+    /// ([`Dop853::restep_to`]), so it carries the step's accuracy rather than the
+    /// interpolant's. For a [`Crossing`], whose steps are aimed to end just past it, a
+    /// crossing within 1% of the step from its end is read off the dense output, which
+    /// agrees with the step's own solution there to O((t - te)²) (it matches y and f at
+    /// the end): as accurate, and without the re-step's 11 evaluations.
+    pub fn event_state<E: Event<Y>>(&mut self, watch: &Watch<E>, te: f64) -> Y {
         if te == self.t {
             return self.y.clone();
         }
-        if (self.t - te).abs() <= NEAR_END * (self.t - self.t_old).abs() {
+        let near_end = (self.t - te).abs() <= NEAR_END * (self.t - self.t_old).abs();
+        if near_end && watch.event.component().is_some() {
             self.interpolate(te)
         } else {
             self.restep_to(te)
         }
     }
 
-    /// Root of g on the dense output of the last step, given g at its two ends with
-    /// opposite signs (or g_b == 0). `eval(self, t)` gives g at t on the dense output
-    /// and, if known, dg/dt there (NaN if not); `slope_b` is dg/dt at the step's end
-    /// (NaN if not known). Anderson-Björck false position, bracket kept.
-    ///
-    /// With slopes, each trial point is instead a Newton step from the last point
-    /// evaluated, when that lies inside the bracket, nudged to at least a tolerance past
-    /// it so the bracket closes from both sides.
-    fn locate<F: FnMut(&mut Self, f64) -> (f64, f64)>(
+    /// The event finder for a general g: the root of g on the dense output of the last
+    /// step, given g at its two ends with opposite signs (or g_b == 0), by Brent's method
+    /// to a bracket of a few ulps; where g is not finite inside the step, bisection on
+    /// its sign. `eval(self, t)` gives g at t on the dense output.
+    fn locate<F: FnMut(&mut Self, f64) -> f64>(&mut self, mut eval: F, g_a: f64, g_b: f64) -> f64 {
+        let (mut a, mut b) = (self.t_old, self.t);
+        if g_b == 0.0 {
+            return b;
+        }
+        if let Some((t, _)) = crate::roots::brent(|c| eval(self, c), a, b, g_a, g_b, 0.0) {
+            return t;
+        }
+        for _ in 0..200 {
+            let c = 0.5 * (a + b);
+            if c <= a || c >= b {
+                break;
+            }
+            if (eval(self, c) > 0.0) == (g_a > 0.0) {
+                a = c;
+            } else {
+                b = c;
+            }
+        }
+        b
+    }
+
+    /// The event finder for a g whose derivative is known (a [`Crossing`]): the root
+    /// of g on the dense output of the last step, given g at its two ends with opposite
+    /// signs (or g_b == 0). `eval(self, t)` gives g and dg/dt at t on the dense output;
+    /// `slope_b` is dg/dt at the step's end. Each trial point is a Newton step from the
+    /// last point evaluated, when that lies inside the bracket, nudged to at least a
+    /// tolerance past it so the bracket closes from both sides, and Anderson-Björck false
+    /// position otherwise, until the bracket is one ulp wide.
+    fn locate_with_slope<F: FnMut(&mut Self, f64) -> (f64, f64)>(
         &mut self,
         mut eval: F,
         g_a: f64,

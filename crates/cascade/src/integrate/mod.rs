@@ -19,19 +19,20 @@
 //! Stepping with events: [`Dop853::step`] takes one accepted step, after which
 //! [`Dop853::interpolate`] gives the state anywhere inside it; [`Dop853::step_watching`]
 //! does the same while watching an [`Event`] (a scalar function g(t, y) and a
-//! [`Direction`]), and returns the event time when g changed sign over the step. The
-//! crossing is found on the dense output by a bracketing Anderson-Björck iteration that
-//! stops when the bracket is one ulp wide or g is exactly zero (then that point is the
-//! root and is returned as it is). [`Dop853::event_state`] then re-computes the state by
-//! one Runge-Kutta step from the start of the step straight to the crossing, so it
-//! carries the integrator's step accuracy rather than the interpolant's (unless the
-//! crossing is within 1% of the step from its end, where the dense output, which matches
-//! y and f there, is as accurate). A component crossing y_i = c ([`Crossing`],
-//! [`Dop853::advance_to_crossing`]) aims each step to end just past the crossing
-//! predicted from y_i, f_i and the last step's change in f_i, so the re-step is not
-//! needed, and finds the root by Newton steps with the dense output's exact derivative.
-//! [`Dop853::advance_to_event`] and [`Dop853::advance_to_crossing`] are the loops "step
-//! until the event" over the same finder.
+//! [`Direction`]), and returns the event time when g changed sign over the step;
+//! [`Dop853::event_state`] then gives the state there. [`Dop853::advance_to_event`] and
+//! [`Dop853::advance_to_crossing`] are the loops "step until the event" over them.
+//!
+//! The one event finder works on the step's dense output. A general g: Brent's method
+//! ([`crate::roots::brent`]) to a bracket of a few ulps, and the state re-computed by one
+//! Runge-Kutta step from the start of the step straight to the crossing, so it carries
+//! the integrator's step accuracy rather than the interpolant's. A component crossing
+//! y_i = c ([`Crossing`]): each step is aimed to end just past the crossing predicted
+//! from y_i, f_i and the last step's change in f_i, the root is found by Newton steps
+//! with the dense output's exact derivative, kept inside the bracket (Anderson-Björck
+//! false position otherwise) until it is one ulp wide, and a crossing within 1% of the
+//! step from its end (the aim) is read off the dense output, which matches y and f there,
+//! so no re-step is needed. A point where g is exactly zero is the root as it is.
 //!
 //! Files: `settings.rs` (settings, errors, work counts), `state.rs` (the state types),
 //! `system.rs` (the system and the stage arithmetic), `stepper.rs` (the step and its

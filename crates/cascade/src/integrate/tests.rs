@@ -233,7 +233,7 @@ fn step_watching_finds_successive_events_and_samples_inside_steps() {
             next_sample += 0.05;
         }
         if let Some(te) = te {
-            let ye = rk.event_state(te);
+            let ye = rk.event_state(&watch, te);
             events.push((te, ye[0]));
         }
     }

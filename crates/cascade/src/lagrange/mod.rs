@@ -358,7 +358,7 @@ fn run<S: System>(
         }
         // stop time for sampling: the event inside this step, or the step's end
         let (t_stop, stop_state) = match event_time {
-            Some(te) => (te, Some(rk.event_state(te))),
+            Some(te) => (te, watch.as_ref().map(|w| rk.event_state(w, te))),
             None => (rk.t(), None),
         };
         while (next as f64) * settings.sample_dt < t_stop {
