@@ -129,7 +129,7 @@ impl<S: OdeSystem<Y>, Y: State> Dop853<'_, S, Y> {
     /// end, where the dense output is as accurate as the step.
     ///
     /// The root is found on the dense output of the step by the one event finder: for a
-    /// general g, Brent's method ([`crate::roots::brent`]) to a bracket of a few ulps;
+    /// general g, Brent's method ([`crate::roots::Bracket`]) to a bracket of a few ulps;
     /// for a crossing, whose derivative f_i is known, Newton steps kept inside the
     /// bracket (Anderson-Björck false position where a Newton step would leave it) until
     /// the bracket is one ulp wide. A point where g is exactly zero is the root as it is.
@@ -282,8 +282,9 @@ impl<S: OdeSystem<Y>, Y: State> Dop853<'_, S, Y> {
         if g_b == 0.0 {
             return b;
         }
-        if let Some((t, _)) = crate::roots::brent(|c| eval(self, c), a, b, g_a, g_b, 0.0) {
-            return t;
+        let bracket = crate::roots::Bracket::new(a, b).with_values(g_a, g_b);
+        if let Some(root) = bracket.solve(|c| eval(self, c)) {
+            return root.x;
         }
         for _ in 0..200 {
             let c = 0.5 * (a + b);

@@ -24,7 +24,7 @@
 //! [`Dop853::advance_to_crossing`] are the loops "step until the event" over them.
 //!
 //! The one event finder works on the step's dense output. A general g: Brent's method
-//! ([`crate::roots::brent`]) to a bracket of a few ulps, and the state re-computed by one
+//! ([`crate::roots::Bracket`]) to a bracket of a few ulps, and the state re-computed by one
 //! Runge-Kutta step from the start of the step straight to the crossing, so it carries
 //! the integrator's step accuracy rather than the interpolant's. A component crossing
 //! y_i = c ([`Crossing`]): each step is aimed to end just past the crossing predicted
