@@ -1,7 +1,6 @@
 //! `cascade lagrange`: equations of motion from a Lagrangian written on the command line.
 
 use crate::flags::named;
-use crate::model_flags::check_flag;
 use crate::outln;
 use crate::UserError;
 use cascade::integrate::{Direction, Settings};
@@ -144,7 +143,9 @@ fn pairs(flag: &str, s: &str) -> Result<Vec<(String, f64)>, UserError> {
         let x: f64 = v
             .parse()
             .map_err(|_| UserError(format!("{flag}: {n} must be a number, got '{v}'")))?;
-        check_flag(&format!("{flag} {n}"), x, true, "finite")?;
+        if !x.is_finite() {
+            return Err(UserError(format!("{flag} {n} must be finite, got {x}")));
+        }
         if out.iter().any(|(m, _)| m == n) {
             return Err(UserError(format!("{flag}: {n} is given twice")));
         }

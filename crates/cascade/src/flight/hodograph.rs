@@ -36,7 +36,7 @@
 //!
 //! Source: L. Euler (1753); H. Lamb, *Dynamics* (1923), §88; the hodograph form as in
 //! P. S. Chudinov, "Analytical investigation of point mass motion in midair", Eur. J.
-//! Phys. 25 (2004) 73. The reference values of `shared/reference/flights.csv` were made by
+//! Phys. 25 (2004) 73. The reference values of `tests/data/flights.csv` were made by
 //! the same quadrature in 40-digit arithmetic and checked against a Taylor ODE solver.
 
 use super::lanes::{self, Lanes, LANES};
