@@ -7,7 +7,7 @@
 //! reported item rate is throws per second.
 
 use cascade::flight::{Model, QuadraticDrag};
-use cascade::noise::{Criteria, MonteCarlo, Noise};
+use cascade::noise::{MonteCarlo, Noise};
 use cascade::pattern::juggle::{Dwell, Hands, Juggle, Timing};
 use cascade::pattern::siteswap::Siteswap;
 use divan::Bencher;
@@ -30,16 +30,20 @@ fn cascade_3_quadratic_drag(bencher: Bencher) {
         model,
     )
     .unwrap();
-    let noise = Noise {
-        sigma_time_s: 0.002,
-        sigma_speed_m_s: 0.005,
-        sigma_angle_rad: 0.2f64.to_radians(),
-        ..Noise::default()
-    };
-    let mc = MonteCarlo::new(&juggle, noise, Criteria::default(), THROWS, 1).unwrap();
-    let t = mc.run(0..TRIALS, None);
+    let noise = Noise::default()
+        .with_sigma_time_s(0.002)
+        .and_then(|n| n.with_sigma_speed_m_s(0.005))
+        .and_then(|n| n.with_sigma_angle_deg(0.2))
+        .unwrap();
+    let mc = MonteCarlo::builder()
+        .noise(noise)
+        .throws(THROWS)
+        .seed(1)
+        .build(&juggle)
+        .unwrap();
+    let t = mc.run_trials(0..TRIALS, None);
     assert_eq!(t.failed(), 0, "the bench noise should not end trials early");
     bencher
         .counter(divan::counter::ItemsCount::new(TRIALS * THROWS))
-        .bench(|| mc.run(0..TRIALS, None).trials);
+        .bench(|| mc.run_trials(0..TRIALS, None).trials);
 }

@@ -53,51 +53,91 @@
 //! ([`Totals`]) are integers, so a run's result depends on the seed and the trial range
 //! alone: not on the thread count, and shards add up to the whole run exactly.
 //!
+//! # Using it
+//! [`MonteCarlo::builder`] takes the noise, the criteria, K trials, N throws per trial,
+//! the seed and the threads (every one with a documented default) and
+//! [`build`](Builder::build)s the run for a [`Juggle`]; [`Noise`] and [`Criteria`] check
+//! each value as it is set (a [`ParamError`] naming the [`Param`]). Then:
+//! - [`MonteCarlo::run`]: the whole run, a [`Run`] (survival curve, causes, error
+//!   distributions, the paper's bounds beside them) that serializes to the JSON the
+//!   command line prints;
+//! - [`MonteCarlo::run_shard`]: slice I of N of the trials, a [`Shard`] to write
+//!   ([`Shard::to_json`]), send elsewhere, read back ([`Shard::from_json`]) and
+//!   [`merge`] with the others into the same [`Run`], to the last bit; [`MergeError`]
+//!   says which shards are missing, overlap, repeat or come from another run;
+//! - [`MonteCarlo::sweep`]: the run at each value of one noise [`Level`], a [`Sweep`].
+//!
+//! Progress: each of them takes an optional counter that is incremented once per
+//! finished trial; the library never prints.
+//!
 //! ```
 //! use cascade::flight::{Ideal, Model};
-//! use cascade::noise::{Criteria, MonteCarlo, Noise};
+//! use cascade::noise::{self, Criteria, Level, MonteCarlo, Noise};
 //! use cascade::pattern::juggle::{Dwell, Hands, Juggle, Timing};
-//! use cascade::pattern::siteswap::Siteswap;
+//! use cascade::pattern::siteswap::ValidSiteswap;
 //! let model = Model::Ideal(Ideal::new(9.81).unwrap());
 //! let timing = Timing::new(0.25, Dwell::Ratio(0.5)).unwrap();
-//! let juggle = Juggle::new(Siteswap::parse("3").unwrap().validate().unwrap(), timing, Hands::default(), model).unwrap();
-//! let noise = Noise { sigma_time_s: 0.02, ..Noise::default() };
-//! let mc = MonteCarlo::new(&juggle, noise, Criteria::default(), 100, 1).unwrap();
-//! let totals = mc.run(0..200, None);
-//! assert_eq!(totals.trials, 200);
-//! assert_eq!(totals.survival()[0], 1.0);
+//! let juggle = Juggle::new(ValidSiteswap::parse("3").unwrap(), timing, Hands::default(), model).unwrap();
+//! let noise = Noise::default().with_sigma_time_s(0.05).unwrap();
+//! let mc = MonteCarlo::builder()
+//!     .noise(noise)
+//!     .criteria(Criteria::default().with_ball_radius_m(0.02).unwrap())
+//!     .trials(200)
+//!     .throws(100)
+//!     .seed(1)
+//!     .build(&juggle)
+//!     .unwrap();
+//! let run = mc.run(None).unwrap();
+//! assert_eq!(run.trials, 200);
+//! assert_eq!(run.survival[0], 1.0);
+//! // Three shards, through their documents, merge into the same run.
+//! let shards: Vec<_> = (0..3)
+//!     .map(|i| mc.run_shard(i, 3, None).unwrap().to_json())
+//!     .map(|text| noise::Shard::from_json(&text, "a shard").unwrap())
+//!     .collect();
+//! assert_eq!(noise::merge(&shards).unwrap(), run);
+//! // Two of them do not make a run.
+//! let e = noise::merge(&shards[..2]).unwrap_err();
+//! assert_eq!(e.to_string(), "trials 133..200 are missing: give every shard of the run");
+//! // A value out of range names its parameter.
+//! let e = Noise::default().with_sigma_angle_deg(400.0).unwrap_err();
+//! assert_eq!(e.to_string(), "σ of the launch angle must be in [0, 360] degrees, got 400");
+//! // Throws survived against the release-time σ.
+//! let sweep = mc.sweep(Level::SigmaTime, &[0.0, 0.1], None).unwrap();
+//! assert_eq!(sweep.sweep.points[0].failed_trials, 0);
 //! ```
 
+mod codec;
+mod report;
 mod rng;
 mod shape;
+mod shard;
 mod stats;
 mod trial;
 
-pub use stats::{normal_cdf, Histogram, Totals, BINS, QUANTUM};
+pub use report::{Level, Run, Sweep, SweepPoint, SweepSeries};
+pub use shard::{
+    merge, merge_named, MergeError, Parameters, Shard, Slice, ThrowBounds, FORMAT, VERSION,
+};
+pub use stats::{normal_cdf, Causes, ErrorSummary, Histogram, Totals, BINS, QUANTUM};
 pub use trial::TrialOutcome;
 
 use crate::flight::{FlightModel, Launch, Model};
+use crate::param::{Param, ParamError};
 use crate::pattern::juggle::Juggle;
 use crate::stability::FirstOrder;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use shape::Shape;
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 use thiserror::Error;
 
-/// Why a Monte Carlo run cannot be set up.
+/// Why a Monte Carlo run cannot be set up or run.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum NoiseError {
     /// A parameter is out of range.
-    #[error("{name} must be {range}, got {value}")]
-    InvalidParameter {
-        /// The parameter, with its unit.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// The valid range.
-        range: &'static str,
-    },
+    #[error("{0}")]
+    Param(#[from] ParamError),
     /// The pattern has no throws.
     #[error("the pattern has no throws to perturb")]
     NoThrows,
@@ -119,36 +159,81 @@ pub enum NoiseError {
         /// The model's error.
         source: crate::flight::FlightError,
     },
+    /// A shard index at or beyond the number of shards (or no shards).
+    #[error("there is no shard {index}/{count}: the index must be below the count")]
+    NoSuchShard {
+        /// The index asked for.
+        index: u64,
+        /// The number of shards.
+        count: u64,
+    },
+    /// The worker threads could not be started.
+    #[error("cannot start the worker threads: {0}")]
+    Threads(String),
+    /// The run's own shard document did not read back (not expected to happen: the
+    /// library writes every document it reads).
+    #[error(transparent)]
+    Merge(#[from] MergeError),
 }
 
 /// The distribution of the unit random errors.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+///
+/// Serializes as `"gaussian"` or `{"student_t_nu": ν}`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "DistributionDoc", into = "DistributionDoc")]
 pub enum Distribution {
     /// Standard normal.
     Gaussian,
-    /// Student-t with `nu` > 2 degrees of freedom, scaled to unit variance.
+    /// Student-t with `nu` > 2 degrees of freedom ([`Param::StudentTNu`], checked when a
+    /// [`Noise`] takes it), scaled to unit variance.
     StudentT {
         /// Degrees of freedom ν.
         nu: f64,
     },
 }
 
-/// Per-throw motor noise. All standard deviations default to 0.
+#[derive(Serialize, Deserialize)]
+enum DistributionDoc {
+    #[serde(rename = "gaussian")]
+    Gaussian,
+    #[serde(rename = "student_t_nu")]
+    StudentTNu(f64),
+}
+
+impl From<DistributionDoc> for Distribution {
+    fn from(d: DistributionDoc) -> Self {
+        match d {
+            DistributionDoc::Gaussian => Distribution::Gaussian,
+            DistributionDoc::StudentTNu(nu) => Distribution::StudentT { nu },
+        }
+    }
+}
+
+impl From<Distribution> for DistributionDoc {
+    fn from(d: Distribution) -> Self {
+        match d {
+            Distribution::Gaussian => DistributionDoc::Gaussian,
+            Distribution::StudentT { nu } => DistributionDoc::StudentTNu(nu),
+        }
+    }
+}
+
+/// The corrected fraction c of the last catch timing error by default: 1, independent
+/// release errors.
+pub const DEFAULT_TIMING_CORRECTION: f64 = 1.0;
+
+/// Per-throw motor noise, each value checked as it is set. The default is no noise
+/// (every σ 0, ρ = 0), Gaussian, c = [`DEFAULT_TIMING_CORRECTION`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Noise {
-    /// Release time σ_t, s (≥ 0).
-    pub sigma_time_s: f64,
-    /// Launch speed σ_u, m/s (≥ 0).
-    pub sigma_speed_m_s: f64,
-    /// Launch angle σ_θ, rad (≥ 0).
-    pub sigma_angle_rad: f64,
-    /// Correlation ρ of speed and angle errors, in (-1, 1); default 0.
-    pub speed_angle_correlation: f64,
-    /// The distribution; default Gaussian.
-    pub distribution: Distribution,
-    /// Corrected fraction c of the last catch timing error, in \[0, 2); default 1
-    /// (independent release errors).
-    pub timing_correction: f64,
+    sigma_time_s: f64,
+    sigma_speed_m_s: f64,
+    sigma_angle_deg: f64,
+    #[serde(skip)]
+    sigma_angle_rad: f64,
+    speed_angle_correlation: f64,
+    distribution: Distribution,
+    timing_correction: f64,
 }
 
 impl Default for Noise {
@@ -156,33 +241,165 @@ impl Default for Noise {
         Self {
             sigma_time_s: 0.0,
             sigma_speed_m_s: 0.0,
+            sigma_angle_deg: 0.0,
             sigma_angle_rad: 0.0,
             speed_angle_correlation: 0.0,
             distribution: Distribution::Gaussian,
-            timing_correction: 1.0,
+            timing_correction: DEFAULT_TIMING_CORRECTION,
         }
     }
 }
 
-/// What counts as a drop.
+impl Noise {
+    /// With release time σ_t, s ([`Param::SigmaTime`]).
+    pub fn with_sigma_time_s(mut self, v: f64) -> Result<Self, ParamError> {
+        self.sigma_time_s = Param::SigmaTime.check(v)?;
+        Ok(self)
+    }
+
+    /// With launch speed σ_u, m/s ([`Param::SigmaSpeed`]).
+    pub fn with_sigma_speed_m_s(mut self, v: f64) -> Result<Self, ParamError> {
+        self.sigma_speed_m_s = Param::SigmaSpeed.check(v)?;
+        Ok(self)
+    }
+
+    /// With launch angle σ_θ, degrees ([`Param::SigmaAngle`]).
+    pub fn with_sigma_angle_deg(mut self, v: f64) -> Result<Self, ParamError> {
+        self.sigma_angle_deg = Param::SigmaAngle.check(v)?;
+        self.sigma_angle_rad = v.to_radians();
+        Ok(self)
+    }
+
+    /// With correlation ρ of the speed and angle errors ([`Param::SpeedAngleCorrelation`]).
+    pub fn with_speed_angle_correlation(mut self, v: f64) -> Result<Self, ParamError> {
+        self.speed_angle_correlation = Param::SpeedAngleCorrelation.check(v)?;
+        Ok(self)
+    }
+
+    /// With this distribution (Student-t's ν: [`Param::StudentTNu`]).
+    pub fn with_distribution(mut self, d: Distribution) -> Result<Self, ParamError> {
+        if let Distribution::StudentT { nu } = d {
+            Param::StudentTNu.check(nu)?;
+        }
+        self.distribution = d;
+        Ok(self)
+    }
+
+    /// With corrected fraction c of the last catch timing error
+    /// ([`Param::TimingCorrection`]): 1 = independent release errors, 0 = a late catch
+    /// delays the rethrow as much, above 1 over-corrects.
+    pub fn with_timing_correction(mut self, v: f64) -> Result<Self, ParamError> {
+        self.timing_correction = Param::TimingCorrection.check(v)?;
+        Ok(self)
+    }
+
+    /// With one level set, in its parameter's unit.
+    pub fn with_level(self, level: Level, v: f64) -> Result<Self, ParamError> {
+        match level {
+            Level::SigmaTime => self.with_sigma_time_s(v),
+            Level::SigmaSpeed => self.with_sigma_speed_m_s(v),
+            Level::SigmaAngle => self.with_sigma_angle_deg(v),
+        }
+    }
+
+    /// Release time σ_t, s.
+    pub fn sigma_time_s(&self) -> f64 {
+        self.sigma_time_s
+    }
+
+    /// Launch speed σ_u, m/s.
+    pub fn sigma_speed_m_s(&self) -> f64 {
+        self.sigma_speed_m_s
+    }
+
+    /// Launch angle σ_θ, degrees.
+    pub fn sigma_angle_deg(&self) -> f64 {
+        self.sigma_angle_deg
+    }
+
+    /// Launch angle σ_θ, radians.
+    pub fn sigma_angle_rad(&self) -> f64 {
+        self.sigma_angle_rad
+    }
+
+    /// Correlation ρ of the speed and angle errors.
+    pub fn speed_angle_correlation(&self) -> f64 {
+        self.speed_angle_correlation
+    }
+
+    /// The distribution.
+    pub fn distribution(&self) -> Distribution {
+        self.distribution
+    }
+
+    /// Corrected fraction c of the last catch timing error.
+    pub fn timing_correction(&self) -> f64 {
+        self.timing_correction
+    }
+}
+
+/// The reach radius by default, m.
+pub const DEFAULT_REACH_RADIUS_M: f64 = 0.1;
+/// The ball radius for collisions where neither the criteria nor the model give one, m
+/// (a 65 mm beanbag).
+pub const DEFAULT_BALL_RADIUS_M: f64 = 0.0325;
+
+/// What counts as a drop, each value checked as it is set. Defaults: reach radius
+/// [`DEFAULT_REACH_RADIUS_M`], the model's ball radius
+/// ([`FlightModel::ball_radius_m`]) else [`DEFAULT_BALL_RADIUS_M`], minimal phase
+/// fraction 0.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Criteria {
-    /// Largest distance from the planned catch point a hand can reach, m (> 0; default 0.1).
-    pub reach_radius_m: f64,
-    /// Ball radius for collisions, m (> 0; default 0.0325, a 65 mm beanbag).
-    pub ball_radius_m: f64,
-    /// Minimal fraction m of the nominal vacant time and dwell a hand needs, in \[0, 1);
-    /// default 0.
-    pub min_phase_fraction: f64,
+    reach_radius_m: f64,
+    ball_radius_m: Option<f64>,
+    min_phase_fraction: f64,
 }
 
 impl Default for Criteria {
     fn default() -> Self {
         Self {
-            reach_radius_m: 0.1,
-            ball_radius_m: 0.0325,
+            reach_radius_m: DEFAULT_REACH_RADIUS_M,
+            ball_radius_m: None,
             min_phase_fraction: 0.0,
         }
+    }
+}
+
+impl Criteria {
+    /// With the largest distance from the planned catch point a hand can reach, m
+    /// ([`Param::ReachRadius`]).
+    pub fn with_reach_radius_m(mut self, v: f64) -> Result<Self, ParamError> {
+        self.reach_radius_m = Param::ReachRadius.check(v)?;
+        Ok(self)
+    }
+
+    /// With the ball radius for collisions, m ([`Param::BallRadius`]), instead of the
+    /// model's.
+    pub fn with_ball_radius_m(mut self, v: f64) -> Result<Self, ParamError> {
+        self.ball_radius_m = Some(Param::BallRadius.check(v)?);
+        Ok(self)
+    }
+
+    /// With the minimal fraction m of the nominal vacant time and dwell a hand needs
+    /// ([`Param::MinPhaseFraction`]).
+    pub fn with_min_phase_fraction(mut self, v: f64) -> Result<Self, ParamError> {
+        self.min_phase_fraction = Param::MinPhaseFraction.check(v)?;
+        Ok(self)
+    }
+
+    /// Reach radius, m.
+    pub fn reach_radius_m(&self) -> f64 {
+        self.reach_radius_m
+    }
+
+    /// Ball radius, m, if set (else the model's, else [`DEFAULT_BALL_RADIUS_M`]).
+    pub fn ball_radius_m(&self) -> Option<f64> {
+        self.ball_radius_m
+    }
+
+    /// Minimal phase fraction.
+    pub fn min_phase_fraction(&self) -> f64 {
+        self.min_phase_fraction
     }
 }
 
@@ -206,25 +423,6 @@ impl std::fmt::Display for Cause {
             Cause::Collision => "collision",
         })
     }
-}
-
-/// The paper's first-order bounds (§4.2) for one planned throw of the pattern, beside
-/// the noise: the bound in standard deviations and the chance that one Gaussian error
-/// alone exceeds it, 2Φ(-bound/σ).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ThrowBounds {
-    /// The throw as written.
-    pub throw: String,
-    /// Its nominal launch speed, m/s.
-    pub speed_m_s: f64,
-    /// Its nominal launch angle, degrees.
-    pub angle_deg: f64,
-    /// The bounds g Δt/(2 sinθ), g Δt/(2 u0 cosθ) and Δt.
-    pub first_order: FirstOrder,
-    /// Bound / σ for time, speed and angle (None where σ = 0).
-    pub bound_over_sigma: [Option<f64>; 3],
-    /// 2Φ(-bound/σ) for time, speed and angle (0 where σ = 0).
-    pub single_error_exceeds: [f64; 3],
 }
 
 /// One planned throw, ready to perturb.
@@ -253,10 +451,104 @@ pub(crate) struct Event {
     pub throws: Vec<usize>,
 }
 
-/// A Monte Carlo run: the pattern, the noise, the criteria, N and the seed.
+/// Trials K by default.
+pub const DEFAULT_TRIALS: u64 = 1000;
+/// Throws per trial N by default.
+pub const DEFAULT_THROWS: u64 = 1000;
+/// The seed by default.
+pub const DEFAULT_SEED: u64 = 1;
+
+/// The settings of a [`MonteCarlo`] run; [`build`](Builder::build) checks them against
+/// a pattern. Defaults: no noise ([`Noise::default`]), [`Criteria::default`],
+/// [`DEFAULT_TRIALS`] trials of [`DEFAULT_THROWS`] throws, seed [`DEFAULT_SEED`], the
+/// current rayon pool's threads, and the model described by its name and gravity.
 #[derive(Clone, Debug)]
-pub struct MonteCarlo {
-    pub(crate) model: Model,
+pub struct Builder {
+    noise: Noise,
+    criteria: Criteria,
+    trials: u64,
+    throws: u64,
+    seed: u64,
+    threads: Option<usize>,
+    model_description: Option<serde_json::Map<String, serde_json::Value>>,
+}
+
+impl Default for Builder {
+    fn default() -> Self {
+        Self {
+            noise: Noise::default(),
+            criteria: Criteria::default(),
+            trials: DEFAULT_TRIALS,
+            throws: DEFAULT_THROWS,
+            seed: DEFAULT_SEED,
+            threads: None,
+            model_description: None,
+        }
+    }
+}
+
+impl Builder {
+    /// The noise.
+    pub fn noise(mut self, noise: Noise) -> Self {
+        self.noise = noise;
+        self
+    }
+
+    /// What counts as a drop.
+    pub fn criteria(mut self, criteria: Criteria) -> Self {
+        self.criteria = criteria;
+        self
+    }
+
+    /// Trials K of the whole run ([`Param::Trials`], checked by `build`).
+    pub fn trials(mut self, k: u64) -> Self {
+        self.trials = k;
+        self
+    }
+
+    /// Throws per trial N ([`Param::Throws`], checked by `build`).
+    pub fn throws(mut self, n: u64) -> Self {
+        self.throws = n;
+        self
+    }
+
+    /// The seed of the random streams.
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// Worker threads ([`Param::Threads`], checked by `build`); None (the default) runs
+    /// on the current rayon pool. The results do not depend on it.
+    pub fn threads(mut self, threads: Option<usize>) -> Self {
+        self.threads = threads;
+        self
+    }
+
+    /// How the run's [`Parameters`] describe the flight model (a JSON object, compared
+    /// when shards are merged); by default `{"gravity_m_s2": g, "model": name}`.
+    pub fn model_description(mut self, d: serde_json::Map<String, serde_json::Value>) -> Self {
+        self.model_description = Some(d);
+        self
+    }
+
+    /// Checks K, N and the threads, prepares every planned throw of `juggle`, and checks
+    /// that the pattern survives 2 hand periods plus its largest throw without noise
+    /// (else [`NoiseError::NominalFailure`]: the pattern itself collides or cannot be
+    /// caught).
+    pub fn build<M: FlightModel + Clone>(
+        &self,
+        juggle: &Juggle<M>,
+    ) -> Result<MonteCarlo<M>, NoiseError> {
+        MonteCarlo::prepare(self, juggle, juggle.model().clone())
+    }
+}
+
+/// A Monte Carlo run: the pattern, the noise, the criteria, K, N and the seed. Generic
+/// over the flight model, which it uses through [`FlightModel`] only.
+#[derive(Clone, Debug)]
+pub struct MonteCarlo<M: FlightModel + Clone = Model> {
+    pub(crate) model: M,
     pub(crate) beat_s: f64,
     pub(crate) dwell_s: f64,
     pub(crate) hand_period: u64,
@@ -266,90 +558,34 @@ pub struct MonteCarlo {
     pub(crate) shapes: Vec<Shape>,
     pub(crate) noise: Noise,
     pub(crate) criteria: Criteria,
+    /// The ball radius in force (the criteria's, the model's or the default).
+    pub(crate) ball_radius_m: f64,
+    pub(crate) trials: u64,
     pub(crate) throws: u64,
     pub(crate) seed: u64,
+    pub(crate) threads: Option<usize>,
+    pub(crate) parameters: Parameters,
 }
 
-fn check(name: &'static str, v: f64, ok: bool, range: &'static str) -> Result<f64, NoiseError> {
-    if v.is_finite() && ok {
-        Ok(v)
-    } else {
-        Err(NoiseError::InvalidParameter {
-            name,
-            value: v,
-            range,
-        })
+impl MonteCarlo {
+    /// The settings, with their defaults ([`Builder`]).
+    pub fn builder() -> Builder {
+        Builder::default()
     }
 }
 
-/// Most throws per trial.
-pub const MAX_THROWS: u64 = 100_000_000;
-
-impl MonteCarlo {
-    /// Validates the parameters, prepares every planned throw, and checks that the
-    /// pattern survives 2 hand periods plus its largest throw without noise (else
-    /// [`NoiseError::NominalFailure`]: the pattern itself collides or cannot be caught).
-    pub fn new(
-        juggle: &Juggle,
-        noise: Noise,
-        criteria: Criteria,
-        throws: u64,
-        seed: u64,
-    ) -> Result<Self, NoiseError> {
-        check(
-            "σ of the release time (s)",
-            noise.sigma_time_s,
-            noise.sigma_time_s >= 0.0,
-            ">= 0 and finite",
-        )?;
-        check(
-            "σ of the launch speed (m/s)",
-            noise.sigma_speed_m_s,
-            noise.sigma_speed_m_s >= 0.0,
-            ">= 0 and finite",
-        )?;
-        check(
-            "σ of the launch angle (rad)",
-            noise.sigma_angle_rad,
-            noise.sigma_angle_rad >= 0.0,
-            ">= 0 and finite",
-        )?;
-        let rho = noise.speed_angle_correlation;
-        check(
-            "speed-angle correlation",
-            rho,
-            rho > -1.0 && rho < 1.0,
-            "in (-1, 1)",
-        )?;
-        let c = noise.timing_correction;
-        check("timing correction", c, (0.0..2.0).contains(&c), "in [0, 2)")?;
-        if let Distribution::StudentT { nu } = noise.distribution {
-            check(
-                "Student-t degrees of freedom ν",
-                nu,
-                nu > 2.0,
-                "> 2 (finite variance) and finite",
-            )?;
+impl<M: FlightModel + Clone> MonteCarlo<M> {
+    fn prepare(b: &Builder, juggle: &Juggle<M>, model: M) -> Result<Self, NoiseError> {
+        Param::Trials.check(b.trials as f64)?;
+        Param::Throws.check(b.throws as f64)?;
+        if let Some(t) = b.threads {
+            Param::Threads.check(t as f64)?;
         }
-        let r = criteria.reach_radius_m;
-        check("reach radius (m)", r, r > 0.0, "> 0 and finite")?;
-        let br = criteria.ball_radius_m;
-        check("ball radius (m)", br, br > 0.0, "> 0 and finite")?;
-        let m = criteria.min_phase_fraction;
-        check(
-            "minimal phase fraction",
-            m,
-            (0.0..1.0).contains(&m),
-            "in [0, 1)",
-        )?;
-        if throws == 0 || throws > MAX_THROWS {
-            return Err(NoiseError::InvalidParameter {
-                name: "throws per trial",
-                value: throws as f64,
-                range: "in [1, 100000000]",
-            });
-        }
-        let model = *juggle.model();
+        let ball_radius_m = b
+            .criteria
+            .ball_radius_m
+            .or(model.ball_radius_m())
+            .unwrap_or(DEFAULT_BALL_RADIUS_M);
         let hands = juggle.hands();
         let mut planned = Vec::new();
         let mut shapes = Vec::new();
@@ -398,19 +634,56 @@ impl MonteCarlo {
             }
         }
         events.sort_by_key(|e| (e.beat, e.hand));
+        let timing = juggle.timing();
+        let (noise, criteria) = (b.noise, b.criteria);
+        let model_description = b.model_description.clone().unwrap_or_else(|| {
+            let mut m = serde_json::Map::new();
+            m.insert("gravity_m_s2".into(), model.gravity_m_s2().into());
+            m.insert("model".into(), model.name().into());
+            m
+        });
+        let parameters = Parameters {
+            ball_radius_m,
+            beat_s: timing.beat_s(),
+            catch_offset_m: hands.catch_offset_m(),
+            distribution: noise.distribution,
+            dwell_ratio: timing.dwell_ratio(),
+            dwell_s: timing.dwell_s(),
+            hand_separation_m: hands.separation_m(),
+            min_phase_fraction: criteria.min_phase_fraction,
+            model: model_description,
+            pattern: juggle.siteswap().text().to_string(),
+            reach_radius_m: criteria.reach_radius_m,
+            seed: b.seed,
+            sigma_angle_deg: noise.sigma_angle_deg,
+            sigma_speed_m_s: noise.sigma_speed_m_s,
+            sigma_time_s: noise.sigma_time_s,
+            speed_angle_correlation: noise.speed_angle_correlation,
+            throws: b.throws,
+            timing_correction: noise.timing_correction,
+            trials: b.trials,
+            vacant_s: timing.vacant_s(),
+        };
         let mc = Self {
             model,
-            beat_s: juggle.timing().beat_s(),
-            dwell_s: juggle.timing().dwell_s(),
+            beat_s: timing.beat_s(),
+            dwell_s: timing.dwell_s(),
             hand_period: juggle.siteswap().hand_period(),
             max_value: planned.iter().map(|p| p.value as u64).max().unwrap_or(1),
             planned,
             events,
             shapes,
             noise,
-            criteria,
-            throws,
-            seed,
+            criteria: Criteria {
+                ball_radius_m: Some(ball_radius_m),
+                ..criteria
+            },
+            ball_radius_m,
+            trials: b.trials,
+            throws: b.throws,
+            seed: b.seed,
+            threads: b.threads,
+            parameters,
         };
         // the nominal pattern: no noise, long enough to reach its steady state
         let per_period = mc.planned.len() as u64;
@@ -435,6 +708,11 @@ impl MonteCarlo {
         Ok(mc)
     }
 
+    /// Trials K of the whole run.
+    pub fn trials(&self) -> u64 {
+        self.trials
+    }
+
     /// Throws per trial N.
     pub fn throws(&self) -> u64 {
         self.throws
@@ -450,9 +728,28 @@ impl MonteCarlo {
         &self.noise
     }
 
-    /// The criteria.
+    /// The criteria (with the ball radius in force).
     pub fn criteria(&self) -> &Criteria {
         &self.criteria
+    }
+
+    /// The run's parameters, as its shards and result record them.
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+
+    /// The same run with other noise (the nominal pattern does not depend on it).
+    fn with_noise(&self, noise: Noise) -> Self {
+        let mut mc = self.clone();
+        mc.noise = noise;
+        let p = &mut mc.parameters;
+        p.sigma_time_s = noise.sigma_time_s;
+        p.sigma_speed_m_s = noise.sigma_speed_m_s;
+        p.sigma_angle_deg = noise.sigma_angle_deg;
+        p.speed_angle_correlation = noise.speed_angle_correlation;
+        p.distribution = noise.distribution;
+        p.timing_correction = noise.timing_correction;
+        mc
     }
 
     /// Empty totals with this run's histogram edges (timing over ±2 beats, landing over
@@ -475,7 +772,7 @@ impl MonteCarlo {
     /// Runs trials `range` on the current rayon pool and adds them up; `progress` (if
     /// given) is incremented once per finished trial. The result depends on the seed and
     /// the range only.
-    pub fn run(&self, range: Range<u64>, progress: Option<&AtomicU64>) -> Totals {
+    pub fn run_trials(&self, range: Range<u64>, progress: Option<&AtomicU64>) -> Totals {
         use rayon::prelude::*;
         range
             .into_par_iter()
@@ -498,8 +795,102 @@ impl MonteCarlo {
             )
     }
 
+    /// Runs `f` on the builder's threads (or the current pool).
+    fn in_pool<T: Send>(&self, f: impl FnOnce() -> T + Send) -> Result<T, NoiseError> {
+        match self.threads {
+            None => Ok(f()),
+            Some(n) => Ok(rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| NoiseError::Threads(e.to_string()))?
+                .install(f)),
+        }
+    }
+
+    /// Slice `index` of `count` of the K trials: \[I·K/N, (I+1)·K/N).
+    pub fn slice(&self, index: u64, count: u64) -> Result<Slice, NoiseError> {
+        if index >= count {
+            return Err(NoiseError::NoSuchShard { index, count });
+        }
+        Ok(Slice::of(self.trials, index, count))
+    }
+
+    /// Runs slice `index` of `count` of the trials ([`slice`](Self::slice)) into a
+    /// [`Shard`]; `progress` counts its finished trials.
+    ///
+    /// The shard is returned as its document reads back: the JSON reader (serde_json's
+    /// default float parsing, which can differ from the written value in the last bit)
+    /// has been applied to its floats once, as it always was. So the shard is what a
+    /// shard file holds, the whole run ([`run`](Self::run)) is the merge of its one
+    /// shard, and merged shards equal the whole run whether they were read from files or
+    /// not. (Integers are exact either way.)
+    pub fn run_shard(
+        &self,
+        index: u64,
+        count: u64,
+        progress: Option<&AtomicU64>,
+    ) -> Result<Shard, NoiseError> {
+        let slice = self.slice(index, count)?;
+        let totals = self.in_pool(|| self.run_trials(slice.trials(), progress))?;
+        let shard = Shard::new(
+            self.parameters.clone(),
+            self.first_order_bounds(),
+            slice,
+            totals,
+        );
+        Ok(Shard::from_json(&shard.to_json(), "the run's shard")?)
+    }
+
+    /// Runs all K trials: the merge of the one shard 0/1 ([`run_shard`](Self::run_shard)).
+    pub fn run(&self, progress: Option<&AtomicU64>) -> Result<Run, NoiseError> {
+        Ok(merge(&[self.run_shard(0, 1, progress)?])?)
+    }
+
+    /// Runs all K trials at each of `values` of `level` (the other levels as built),
+    /// after checking every value; `progress` counts the finished trials of all points
+    /// (K per point). The bounds are those of the first value's noise without release
+    /// time σ.
+    pub fn sweep(
+        &self,
+        level: Level,
+        values: &[f64],
+        progress: Option<&AtomicU64>,
+    ) -> Result<Sweep, NoiseError> {
+        let noises = values
+            .iter()
+            .map(|&v| self.noise.with_level(level, v))
+            .collect::<Result<Vec<_>, _>>()?;
+        let first = noises.first().copied().unwrap_or(self.noise);
+        let first_order_bounds = self.bounds_with(&Noise {
+            sigma_time_s: 0.0,
+            ..first
+        });
+        let points = self.in_pool(|| {
+            noises
+                .iter()
+                .zip(values)
+                .map(|(&noise, &v)| {
+                    let t = self.with_noise(noise).run_trials(0..self.trials, progress);
+                    SweepPoint::new(v, &t)
+                })
+                .collect()
+        })?;
+        Ok(Sweep {
+            first_order_bounds,
+            parameters: self.parameters.clone(),
+            sweep: SweepSeries {
+                parameter: level,
+                points,
+            },
+        })
+    }
+
     /// The paper's first-order bounds for each distinct planned throw, beside the noise.
     pub fn first_order_bounds(&self) -> Vec<ThrowBounds> {
+        self.bounds_with(&self.noise)
+    }
+
+    fn bounds_with(&self, noise: &Noise) -> Vec<ThrowBounds> {
         let g = self.model.gravity_m_s2();
         let mut out: Vec<ThrowBounds> = Vec::new();
         for p in &self.planned {
@@ -508,9 +899,9 @@ impl MonteCarlo {
             }
             let fo = FirstOrder::of(g, self.beat_s, &p.launch);
             let sig = [
-                self.noise.sigma_time_s,
-                self.noise.sigma_speed_m_s,
-                self.noise.sigma_angle_rad,
+                noise.sigma_time_s,
+                noise.sigma_speed_m_s,
+                noise.sigma_angle_rad,
             ];
             let bound = [fo.timing_s, fo.speed_m_s, fo.angle_rad];
             let ratio: [Option<f64>; 3] =

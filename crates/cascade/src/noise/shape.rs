@@ -19,7 +19,7 @@
 //! Exact for the ideal model's single minimum; with drag it assumes the distance still has
 //! one minimum per common interval.
 
-use crate::flight::{FlightModel, Launch, Model};
+use crate::flight::{FlightModel, Launch};
 
 const INTERVALS: usize = 64;
 
@@ -31,8 +31,8 @@ pub(crate) struct Shape {
 }
 
 impl Shape {
-    pub(crate) fn new(
-        model: &Model,
+    pub(crate) fn new<M: FlightModel>(
+        model: &M,
         launch: &Launch,
         flight_time_s: f64,
         range_m: f64,

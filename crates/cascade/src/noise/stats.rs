@@ -5,25 +5,59 @@
 //! before their sums are taken (i128: no overflow below 10^14 samples); histograms have
 //! fixed bin edges derived from the parameters (timing over ±2 beats, landing over ±4
 //! reach radii, 80 bins each, plus an underflow and an overflow bin).
+//!
+//! The integers serialize as the shard document stores them (`shard.rs`): sums too wide
+//! for a JSON number (i128, u128) as decimal strings, the causes as the array
+//! \[reach, hand busy, collision\].
 
+use super::codec;
 use super::Cause;
+use serde::{Deserialize, Serialize};
 
 /// Bins of a histogram.
 pub const BINS: usize = 80;
 
 /// A histogram with fixed edges and exact integer moments.
-#[derive(Clone, Debug, PartialEq, Eq)]
+///
+/// (Fields in alphabetical order, as the shard document has always listed them.)
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Histogram {
-    /// Lower edge, in quantization units (ns or nm).
-    pub lo_q: i64,
-    /// Bin width, quantization units (> 0).
-    pub width_q: i64,
     /// Counts: \[underflow, BINS bins, overflow\].
     pub counts: Vec<u64>,
-    /// Σ value, quantization units.
+    /// Lower edge, in quantization units (ns or nm).
+    pub lo_q: i64,
+    /// Σ value, quantization units (a decimal string in the shard document).
+    #[serde(with = "codec::decimal")]
     pub sum_q: i128,
-    /// Σ value², quantization units².
+    /// Σ value², quantization units² (a decimal string in the shard document).
+    #[serde(with = "codec::decimal")]
     pub sum_sq_q: i128,
+    /// Bin width, quantization units (> 0).
+    pub width_q: i64,
+}
+
+/// The distribution of one error over a run, as reported: moments from the exact
+/// integer sums, and the histogram's inner bins with the counts below and above them.
+///
+/// (Fields in alphabetical order: the order of the JSON keys the CLI prints.)
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ErrorSummary {
+    /// Values above the last edge (and NaN).
+    pub above: u64,
+    /// Values below the first edge.
+    pub below: u64,
+    /// The BINS + 1 bin edges, SI units.
+    pub bin_edges: Vec<f64>,
+    /// Number of values.
+    pub count: u64,
+    /// The BINS inner bins' counts.
+    pub counts: Vec<u64>,
+    /// Mean, SI units (None if empty).
+    pub mean: Option<f64>,
+    /// Root mean square, SI units (None if empty).
+    pub rms: Option<f64>,
+    /// Standard deviation (population), SI units (None if empty).
+    pub sd: Option<f64>,
 }
 
 /// One unit of quantization: 1 ns or 1 nm.
@@ -105,24 +139,102 @@ impl Histogram {
             .map(|i| (self.lo_q + i * self.width_q) as f64 * QUANTUM)
             .collect()
     }
+
+    /// Whether `o` has the same bins (edges and number), so that the two can be added.
+    pub fn same_bins(&self, o: &Histogram) -> bool {
+        self.lo_q == o.lo_q && self.width_q == o.width_q && self.counts.len() == o.counts.len()
+    }
+
+    /// The report of this histogram (needs its BINS + 2 counts; fewer count as empty).
+    pub fn summary(&self) -> ErrorSummary {
+        let c = |i: usize| self.counts.get(i).copied().unwrap_or(0);
+        ErrorSummary {
+            above: c(BINS + 1),
+            below: c(0),
+            bin_edges: self.edges(),
+            count: self.n(),
+            counts: (1..=BINS).map(c).collect(),
+            mean: self.mean(),
+            rms: self.rms(),
+            sd: self.sd(),
+        }
+    }
+}
+
+/// Failed trials by cause.
+///
+/// (Fields in alphabetical order: the order of the JSON keys the CLI prints. In the shard
+/// document the three numbers are the array \[reach, hand busy, collision\].)
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Causes {
+    /// Two balls in flight touched.
+    pub collision: u64,
+    /// A ball arrived while its hand was not free.
+    pub hand_busy: u64,
+    /// A ball landed out of reach (or its throw left the model's range).
+    pub reach: u64,
+}
+
+impl Causes {
+    /// All failures.
+    pub fn total(&self) -> u64 {
+        self.reach + self.hand_busy + self.collision
+    }
+
+    /// Counts one more failure of cause `c`.
+    pub fn add(&mut self, c: Cause) {
+        *self.count_mut(c) += 1;
+    }
+
+    fn count_mut(&mut self, c: Cause) -> &mut u64 {
+        match c {
+            Cause::Reach => &mut self.reach,
+            Cause::HandBusy => &mut self.hand_busy,
+            Cause::Collision => &mut self.collision,
+        }
+    }
+}
+
+impl std::ops::Index<Cause> for Causes {
+    type Output = u64;
+    fn index(&self, c: Cause) -> &u64 {
+        match c {
+            Cause::Reach => &self.reach,
+            Cause::HandBusy => &self.hand_busy,
+            Cause::Collision => &self.collision,
+        }
+    }
+}
+
+impl std::ops::AddAssign for Causes {
+    fn add_assign(&mut self, o: Causes) {
+        self.reach += o.reach;
+        self.hand_busy += o.hand_busy;
+        self.collision += o.collision;
+    }
 }
 
 /// Integer totals of a set of trials.
-#[derive(Clone, Debug, PartialEq, Eq)]
+///
+/// (Fields in alphabetical order, as the shard document has always listed them.)
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Totals {
-    /// Trials run.
-    pub trials: u64,
+    /// Failed trials by cause.
+    #[serde(with = "codec::causes")]
+    pub by_cause: Causes,
     /// `failures_at[j]`: trials whose first failing throw was throw j (0-based), so that
     /// they completed exactly j throws; length N.
     pub failures_at: Vec<u64>,
-    /// Failed trials by cause: \[reach, hand busy, collision\].
-    pub by_cause: [u64; 3],
-    /// Σ over trials of the throws completed (N for a trial that never failed).
+    /// Landing error of every flown throw (landing x - planned catch x), m.
+    pub landing: Histogram,
+    /// Σ over trials of the throws completed (N for a trial that never failed; a decimal
+    /// string in the shard document).
+    #[serde(with = "codec::decimal")]
     pub throws_completed: u128,
     /// Catch timing error of every flown throw (actual - nominal catch time), s.
     pub timing: Histogram,
-    /// Landing error of every flown throw (landing x - planned catch x), m.
-    pub landing: Histogram,
+    /// Trials run.
+    pub trials: u64,
 }
 
 impl Totals {
@@ -131,7 +243,7 @@ impl Totals {
         Self {
             trials: 0,
             failures_at: vec![0; throws as usize],
-            by_cause: [0; 3],
+            by_cause: Causes::default(),
             throws_completed: 0,
             timing,
             landing,
@@ -144,19 +256,18 @@ impl Totals {
         self.throws_completed += completed as u128;
         if let Some(c) = cause {
             self.failures_at[completed as usize] += 1;
-            self.by_cause[c as usize] += 1;
+            self.by_cause.add(c);
         }
     }
 
-    /// Adds another set of totals for the same parameters (exact: integers only).
+    /// Adds another set of totals for the same parameters (exact: integers only; the
+    /// caller makes sure both have the same N and bins, as [`merge`](super::merge) does).
     pub fn merge(&mut self, o: &Totals) {
         self.trials += o.trials;
         for (a, b) in self.failures_at.iter_mut().zip(&o.failures_at) {
             *a += b;
         }
-        for i in 0..3 {
-            self.by_cause[i] += o.by_cause[i];
-        }
+        self.by_cause += o.by_cause;
         self.throws_completed += o.throws_completed;
         self.timing.merge(&o.timing);
         self.landing.merge(&o.landing);
@@ -164,7 +275,7 @@ impl Totals {
 
     /// Trials that failed.
     pub fn failed(&self) -> u64 {
-        self.by_cause.iter().sum()
+        self.by_cause.total()
     }
 
     /// `survival()[j]`: the fraction of trials still running after j throws, j = 0..=N

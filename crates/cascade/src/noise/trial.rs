@@ -39,7 +39,7 @@ struct Failure {
     cause: Cause,
 }
 
-impl MonteCarlo {
+impl<M: FlightModel + Clone> MonteCarlo<M> {
     /// Runs trial `index`; adds it to `totals` when given.
     pub(crate) fn trial_with(&self, index: u64, totals: Option<&mut Totals>) -> TrialOutcome {
         let n = self.throws;
@@ -47,7 +47,7 @@ impl MonteCarlo {
         let b = self.beat_s;
         let m = self.criteria.min_phase_fraction;
         let late_margin = m * self.dwell_s;
-        let contact = 2.0 * self.criteria.ball_radius_m;
+        let contact = 2.0 * self.ball_radius_m;
         let reach = self.criteria.reach_radius_m;
         let carry = 1.0 - noise.timing_correction;
         let nu = match noise.distribution {
