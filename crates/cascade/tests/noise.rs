@@ -618,6 +618,17 @@ fn merge_refuses_what_is_not_one_run() {
         named(&[("a", a), ("t", &short), ("c", c)]),
         MergeError::TotalsMismatch { .. }
     ));
+    // 1000 more failures at throw 0 than the causes count (and than trials ran): the
+    // survival curve would fall below 0
+    let extra = edited(b, "t", |v| {
+        let f = &mut v["totals"]["failures_at"][0];
+        *f = (f.as_u64().unwrap() + 1000).into();
+    })
+    .unwrap();
+    assert!(matches!(
+        named(&[("a", a), ("t", &extra), ("c", c)]),
+        MergeError::TotalsMismatch { .. }
+    ));
     // a histogram of 5 bins instead of 82
     let bins = edited(b, "t", |v| {
         v["totals"]["timing"]["counts"] = vec![0; 5].into()

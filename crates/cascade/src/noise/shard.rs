@@ -409,6 +409,7 @@ fn combine(shards: &[(String, &Shard)]) -> Result<Run, MergeError> {
         }
         if sl.trials_end.checked_sub(sl.trials_start) != Some(t.trials)
             || t.failures_at.len() as u64 != s.parameters.throws
+            || !t.consistent()
         {
             return Err(MergeError::TotalsMismatch { file: file() });
         }

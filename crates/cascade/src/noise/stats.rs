@@ -273,6 +273,33 @@ impl Totals {
         self.landing.merge(&o.landing);
     }
 
+    /// Whether the counts can be those of `trials` trials of N = `failures_at.len()`
+    /// throws: every failure is counted once by its throw and once by its cause, no more
+    /// trials fail than ran, and no more throws were completed or flown than N per trial
+    /// (so that the survival curve and the sums derived from them cannot overflow).
+    pub fn consistent(&self) -> bool {
+        let at = self
+            .failures_at
+            .iter()
+            .try_fold(0u64, |a, &f| a.checked_add(f));
+        let causes = [self.by_cause.hand_busy, self.by_cause.collision]
+            .iter()
+            .try_fold(self.by_cause.reach, |a, &f| a.checked_add(f));
+        let most = self.trials as u128 * self.failures_at.len() as u128;
+        let flown = |h: &Histogram| {
+            h.counts
+                .iter()
+                .try_fold(0u64, |a, &c| a.checked_add(c))
+                .is_some_and(|n| n as u128 <= most)
+        };
+        at.is_some()
+            && at == causes
+            && at.is_some_and(|f| f <= self.trials)
+            && self.throws_completed <= most
+            && flown(&self.timing)
+            && flown(&self.landing)
+    }
+
     /// Trials that failed.
     pub fn failed(&self) -> u64 {
         self.by_cause.total()
