@@ -99,6 +99,11 @@ impl Aloft {
 }
 
 /// Whether two balls in flight come closer than `contact_m` (centre to centre).
+///
+/// (`#[inline]`: the trial loop is generic over the flight model, so it is compiled in the
+/// caller's crate, where this search had become a call with the path lookups outlined:
+/// 14 % more instructions per Monte Carlo run.)
+#[inline]
 pub(crate) fn collide(shapes: &[Shape], a: &Aloft, b: &Aloft, contact_m: f64) -> bool {
     let (lo, hi) = (a.start_s.max(b.start_s), a.end_s.min(b.end_s));
     if hi <= lo {
