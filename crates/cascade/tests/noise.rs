@@ -8,7 +8,8 @@
 //! against its parameter's range.
 
 use cascade::flight::{
-    Air, Ball, BallDrag, DragCoefficient, FlightModel, Ideal, Launch, Model, QuadraticDrag,
+    Air, Ball, BallDrag, DragCoefficient, Flight, FlightError, FlightModel, Ideal, Launch, Model,
+    QuadraticDrag, State,
 };
 use cascade::noise::{
     self, normal_cdf, Cause, Criteria, Distribution, Level, MergeError, MonteCarlo, Noise,
@@ -766,4 +767,63 @@ fn progress_counts_trials() {
     mc.sweep(Level::SigmaSpeed, &[0.0, 0.01], Some(&done))
         .unwrap();
     assert_eq!(done.load(Ordering::Relaxed), 101 + 2 * 301);
+}
+
+/// A flight model of the caller's own: it wraps the built-in ideal model but is not
+/// `Model`, and lends a 15 mm ball. The run reaches it only through `FlightModel`.
+#[derive(Clone)]
+struct OwnModel(Ideal);
+
+impl FlightModel for OwnModel {
+    fn name(&self) -> &'static str {
+        "own"
+    }
+    fn gravity_m_s2(&self) -> f64 {
+        self.0.gravity_m_s2()
+    }
+    fn state(&self, launch: &Launch, tau_s: f64) -> Result<State, FlightError> {
+        self.0.state(launch, tau_s)
+    }
+    fn flight(&self, launch: &Launch) -> Result<Flight, FlightError> {
+        self.0.flight(launch)
+    }
+    fn vertical_speed_for_flight_time(&self, flight_time_s: f64) -> Option<f64> {
+        self.0.vertical_speed_for_flight_time(flight_time_s)
+    }
+    fn horizontal_speed_for_range(&self, flight_time_s: f64, range_m: f64) -> Option<f64> {
+        self.0.horizontal_speed_for_range(flight_time_s, range_m)
+    }
+    fn ball_radius_m(&self) -> Option<f64> {
+        Some(0.015)
+    }
+}
+
+/// `MonteCarlo<M>` with a model of one's own runs the same trials, to the last integer,
+/// as `MonteCarlo<Model>` with the built-in model it wraps and the same ball radius (the
+/// same trait calls give the same bits); its parameters name it and its ball.
+#[test]
+fn any_flight_model_runs_the_monte_carlo() {
+    let ideal = Ideal::new(G).unwrap();
+    let timing = Timing::new(0.25, Dwell::Ratio(0.3)).unwrap();
+    let pattern = || Siteswap::parse("531").unwrap().validate().unwrap();
+    let own = Juggle::new(pattern(), timing, Hands::default(), OwnModel(ideal)).unwrap();
+    let built_in = Juggle::new(pattern(), timing, Hands::default(), Model::Ideal(ideal)).unwrap();
+    let b = MonteCarlo::builder()
+        .noise(sigmas(0.02, 0.03, 1.0))
+        .trials(200)
+        .throws(300)
+        .seed(8);
+    let mine = b.build(&own).unwrap().run(None).unwrap();
+    let theirs = b
+        .clone()
+        .criteria(ball(0.015))
+        .build(&built_in)
+        .unwrap()
+        .run(None)
+        .unwrap();
+    assert_eq!(mine.totals(), theirs.totals());
+    assert!(mine.failed_trials > 0, "the noise should drop some trials");
+    assert_eq!(mine.parameters.ball_radius_m, 0.015);
+    assert_eq!(mine.parameters.model["model"], "own");
+    assert_eq!(theirs.parameters.model["model"], "ideal");
 }
