@@ -19,7 +19,7 @@
 //! Exact for the ideal model's single minimum; with drag it assumes the distance still has
 //! one minimum per common interval.
 
-use crate::flight::{FlightModel, Launch, Model};
+use crate::flight::{FlightModel, Launch};
 
 const INTERVALS: usize = 64;
 
@@ -31,8 +31,8 @@ pub(crate) struct Shape {
 }
 
 impl Shape {
-    pub(crate) fn new(
-        model: &Model,
+    pub(crate) fn new<M: FlightModel>(
+        model: &M,
         launch: &Launch,
         flight_time_s: f64,
         range_m: f64,
@@ -99,6 +99,11 @@ impl Aloft {
 }
 
 /// Whether two balls in flight come closer than `contact_m` (centre to centre).
+///
+/// (`#[inline]`: the trial loop is generic over the flight model, so it is compiled in the
+/// caller's crate, where this search had become a call with the path lookups outlined:
+/// 14 % more instructions per Monte Carlo run.)
+#[inline]
 pub(crate) fn collide(shapes: &[Shape], a: &Aloft, b: &Aloft, contact_m: f64) -> bool {
     let (lo, hi) = (a.start_s.max(b.start_s), a.end_s.min(b.end_s));
     if hi <= lo {
