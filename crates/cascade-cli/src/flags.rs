@@ -78,7 +78,6 @@ pub fn user_error(e: &(dyn Error + 'static), overrides: &[(Param, &'static str)]
 }
 
 /// A parameter error as the user sees it, with per-command flag names.
-#[allow(dead_code)] // for commands whose flag differs from the table (pattern: --sample-step)
 pub fn named(e: impl Error + 'static, overrides: &[(Param, &'static str)]) -> UserError {
     user_error(&e, overrides)
 }

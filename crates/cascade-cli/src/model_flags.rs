@@ -63,16 +63,6 @@ pub struct ModelFlags {
     pub method: Method,
 }
 
-/// Checks a finite value against a condition, naming the flag in the error.
-#[allow(dead_code)] // until every command passes its raw values to the library
-pub fn check_flag(flag: &str, value: f64, ok: bool, range: &str) -> Result<f64, UserError> {
-    if value.is_finite() && ok {
-        Ok(value)
-    } else {
-        Err(UserError(format!("{flag} must be {range}, got {value}")))
-    }
-}
-
 impl ModelFlags {
     /// The model the flags describe; the library checks every value (its errors name the
     /// flags through [`crate::flags`]).
