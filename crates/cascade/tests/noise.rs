@@ -7,9 +7,9 @@
 //! the format still merge, every merge error is reached, and every setting is checked
 //! against its parameter's range.
 
+mod common;
 use cascade::flight::{
-    Air, Ball, BallDrag, DragCoefficient, Flight, FlightError, FlightModel, Ideal, Launch, Model,
-    QuadraticDrag, State,
+    Air, Ball, BallDrag, DragCoefficient, FlightModel, Ideal, Launch, Model, QuadraticDrag,
 };
 use cascade::noise::{
     self, normal_cdf, Cause, Criteria, Distribution, Level, MergeError, MonteCarlo, Noise,
@@ -19,6 +19,7 @@ use cascade::param::Param;
 use cascade::pattern::juggle::{Dwell, Hands, Juggle, Timing};
 use cascade::pattern::siteswap::Siteswap;
 use cascade::stability::FirstOrder;
+use common::OwnModel;
 use serde_json::Value;
 
 const G: f64 = 9.80665;
@@ -769,35 +770,6 @@ fn progress_counts_trials() {
     assert_eq!(done.load(Ordering::Relaxed), 101 + 2 * 301);
 }
 
-/// A flight model of the caller's own: it wraps the built-in ideal model but is not
-/// `Model`, and lends a 15 mm ball. The run reaches it only through `FlightModel`.
-#[derive(Clone)]
-struct OwnModel(Ideal);
-
-impl FlightModel for OwnModel {
-    fn name(&self) -> &'static str {
-        "own"
-    }
-    fn gravity_m_s2(&self) -> f64 {
-        self.0.gravity_m_s2()
-    }
-    fn state(&self, launch: &Launch, tau_s: f64) -> Result<State, FlightError> {
-        self.0.state(launch, tau_s)
-    }
-    fn flight(&self, launch: &Launch) -> Result<Flight, FlightError> {
-        self.0.flight(launch)
-    }
-    fn vertical_speed_for_flight_time(&self, flight_time_s: f64) -> Option<f64> {
-        self.0.vertical_speed_for_flight_time(flight_time_s)
-    }
-    fn horizontal_speed_for_range(&self, flight_time_s: f64, range_m: f64) -> Option<f64> {
-        self.0.horizontal_speed_for_range(flight_time_s, range_m)
-    }
-    fn ball_radius_m(&self) -> Option<f64> {
-        Some(0.015)
-    }
-}
-
 /// `MonteCarlo<M>` with a model of one's own runs the same trials, to the last integer,
 /// as `MonteCarlo<Model>` with the built-in model it wraps and the same ball radius (the
 /// same trait calls give the same bits); its parameters name it and its ball.
@@ -806,7 +778,7 @@ fn any_flight_model_runs_the_monte_carlo() {
     let ideal = Ideal::new(G).unwrap();
     let timing = Timing::new(0.25, Dwell::Ratio(0.3)).unwrap();
     let pattern = || Siteswap::parse("531").unwrap().validate().unwrap();
-    let own = Juggle::new(pattern(), timing, Hands::default(), OwnModel(ideal)).unwrap();
+    let own = Juggle::new(pattern(), timing, Hands::default(), OwnModel(ideal, 0.015)).unwrap();
     let built_in = Juggle::new(pattern(), timing, Hands::default(), Model::Ideal(ideal)).unwrap();
     let b = MonteCarlo::builder()
         .noise(sigmas(0.02, 0.03, 1.0))

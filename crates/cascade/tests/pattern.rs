@@ -3,15 +3,16 @@
 //! dwell) equal to the rhythm schedule, any flight model through the trait, the report
 //! and its trajectory CSV, and parameter errors.
 
+mod common;
 use cascade::flight::{
-    Air, Ball, BallDrag, Flight, FlightError, FlightModel, Ideal, Launch, LinearDrag, Model,
-    QuadraticDrag, State,
+    Air, Ball, BallDrag, FlightModel, Ideal, Launch, LinearDrag, Model, QuadraticDrag,
 };
 use cascade::param::Param;
 use cascade::pattern::juggle::{Dwell, Hands, Juggle, JuggleError, Timing};
 use cascade::pattern::report::DEFAULT_BALL_RADIUS_M;
 use cascade::pattern::siteswap::ValidSiteswap;
 use cascade::rhythm::{Cascade, Rhythm};
+use common::OwnModel;
 
 const G: f64 = 9.80665;
 
@@ -267,34 +268,6 @@ fn bad_parameters_are_errors() {
     assert!(matches!(e, JuggleError::TooManySamples { .. }), "{e}");
 }
 
-/// A flight model of the caller's own: the ideal model behind a wrapper that also knows
-/// its ball. `Juggle` reaches it only through the trait.
-struct OwnModel(Ideal);
-
-impl FlightModel for OwnModel {
-    fn name(&self) -> &'static str {
-        "own"
-    }
-    fn gravity_m_s2(&self) -> f64 {
-        self.0.gravity_m_s2()
-    }
-    fn state(&self, launch: &Launch, tau_s: f64) -> Result<State, FlightError> {
-        self.0.state(launch, tau_s)
-    }
-    fn flight(&self, launch: &Launch) -> Result<Flight, FlightError> {
-        self.0.flight(launch)
-    }
-    fn vertical_speed_for_flight_time(&self, flight_time_s: f64) -> Option<f64> {
-        self.0.vertical_speed_for_flight_time(flight_time_s)
-    }
-    fn horizontal_speed_for_range(&self, flight_time_s: f64, range_m: f64) -> Option<f64> {
-        self.0.horizontal_speed_for_range(flight_time_s, range_m)
-    }
-    fn ball_radius_m(&self) -> Option<f64> {
-        Some(0.05)
-    }
-}
-
 /// `Juggle<M>` with a model of one's own plans exactly what `Juggle<Model>` plans with
 /// the built-in model it wraps (the same trait calls, so the same bits), and the report
 /// checks collisions with that model's ball radius unless told otherwise.
@@ -303,7 +276,7 @@ fn any_flight_model_flies_a_pattern() {
     let ideal = Ideal::new(G).unwrap();
     let timing = Timing::new(0.25, Dwell::Ratio(0.3)).unwrap();
     let ss = ValidSiteswap::parse("531").unwrap();
-    let own = Juggle::new(ss.clone(), timing, Hands::default(), OwnModel(ideal)).unwrap();
+    let own = Juggle::new(ss.clone(), timing, Hands::default(), OwnModel(ideal, 0.05)).unwrap();
     let built_in: Juggle = Juggle::new(ss, timing, Hands::default(), Model::Ideal(ideal)).unwrap();
     assert_eq!(own.plans(), built_in.plans());
     let r = own.report().run().unwrap();

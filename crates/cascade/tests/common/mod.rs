@@ -112,3 +112,40 @@ pub fn reference_rows() -> Vec<RefRow> {
 pub fn rel_err(got: f64, want: f64) -> f64 {
     (got - want).abs() / want.abs().max(1e-300)
 }
+
+/// A flight model of the caller's own: the built-in ideal model behind a wrapper that
+/// is not `Model` and knows its ball's radius (m). Library code reaches it only through
+/// the `FlightModel` trait, so it must give the same bits as the model it wraps.
+#[derive(Clone)]
+pub struct OwnModel(pub cascade::flight::Ideal, pub f64);
+
+impl cascade::flight::FlightModel for OwnModel {
+    fn name(&self) -> &'static str {
+        "own"
+    }
+    fn gravity_m_s2(&self) -> f64 {
+        self.0.gravity_m_s2()
+    }
+    fn state(
+        &self,
+        launch: &cascade::flight::Launch,
+        tau_s: f64,
+    ) -> Result<cascade::flight::State, cascade::flight::FlightError> {
+        self.0.state(launch, tau_s)
+    }
+    fn flight(
+        &self,
+        launch: &cascade::flight::Launch,
+    ) -> Result<cascade::flight::Flight, cascade::flight::FlightError> {
+        self.0.flight(launch)
+    }
+    fn vertical_speed_for_flight_time(&self, flight_time_s: f64) -> Option<f64> {
+        self.0.vertical_speed_for_flight_time(flight_time_s)
+    }
+    fn horizontal_speed_for_range(&self, flight_time_s: f64, range_m: f64) -> Option<f64> {
+        self.0.horizontal_speed_for_range(flight_time_s, range_m)
+    }
+    fn ball_radius_m(&self) -> Option<f64> {
+        Some(self.1)
+    }
+}
