@@ -71,16 +71,7 @@ fn check_time(t: f64) -> Result<f64, DesignError> {
 }
 
 fn check_angle(a: f64) -> Result<f64, DesignError> {
-    if a.is_finite() && a > 0.0 && a <= std::f64::consts::FRAC_PI_2 {
-        Ok(a)
-    } else {
-        Err(ParamError {
-            parameter: Param::LaunchAngle,
-            value: a.to_degrees(),
-            range: Param::LaunchAngle.range(),
-        }
-        .into())
-    }
+    Ok(crate::flight::check_angle_rad(a)?)
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -313,7 +304,7 @@ pub fn design<M: FlightModel + ?Sized>(
     let t = check_time(flight_time_s)?;
     let ideal_model = crate::flight::Ideal::new(model.gravity_m_s2())?;
     let angle_rad = match angle_deg {
-        Some(a) => Some(Launch::from_degrees(1.0, a)?.angle_rad()),
+        Some(a) => Some(crate::flight::angle_rad_from_degrees(a)?),
         None => None,
     };
     let (id, cor) = match (catch_distance_m, angle_rad) {

@@ -70,6 +70,31 @@ pub(crate) fn check_gravity(g: f64) -> Result<f64, FlightError> {
     Ok(Param::Gravity.check(g)?)
 }
 
+/// A launch angle in radians, checked against [`Param::LaunchAngle`]'s range (which is in
+/// degrees: (0°, 90°]).
+pub(crate) fn check_angle_rad(angle_rad: f64) -> Result<f64, ParamError> {
+    if angle_rad.is_finite() && angle_rad > 0.0 && angle_rad <= std::f64::consts::FRAC_PI_2 {
+        Ok(angle_rad)
+    } else {
+        Err(ParamError {
+            parameter: Param::LaunchAngle,
+            value: angle_rad.to_degrees(),
+            range: Param::LaunchAngle.range(),
+        })
+    }
+}
+
+/// A launch angle in degrees, checked, in radians; 90° maps to exactly π/2 so the
+/// vertical throw is recognised as such.
+pub(crate) fn angle_rad_from_degrees(angle_deg: f64) -> Result<f64, ParamError> {
+    Param::LaunchAngle.check(angle_deg)?;
+    Ok(if angle_deg == 90.0 {
+        std::f64::consts::FRAC_PI_2
+    } else {
+        angle_deg.to_radians()
+    })
+}
+
 /// The launch: speed and angle above the horizontal.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Launch {
@@ -84,14 +109,7 @@ impl Launch {
     /// A launch of `speed_m_s` > 0 at `angle_rad` ∈ (0, π/2].
     pub fn new(speed_m_s: f64, angle_rad: f64) -> Result<Self, FlightError> {
         Param::LaunchSpeed.check(speed_m_s)?;
-        if !(angle_rad.is_finite() && angle_rad > 0.0 && angle_rad <= std::f64::consts::FRAC_PI_2) {
-            return Err(ParamError {
-                parameter: Param::LaunchAngle,
-                value: angle_rad.to_degrees(),
-                range: Param::LaunchAngle.range(),
-            }
-            .into());
-        }
+        check_angle_rad(angle_rad)?;
         let (sin, cos) = angle_rad.sin_cos();
         let vx_m_s = if angle_rad == std::f64::consts::FRAC_PI_2 {
             0.0
@@ -108,14 +126,7 @@ impl Launch {
 
     /// A launch with the angle in degrees, ∈ (0°, 90°].
     pub fn from_degrees(speed_m_s: f64, angle_deg: f64) -> Result<Self, FlightError> {
-        Param::LaunchAngle.check(angle_deg)?;
-        // 90° maps to exactly π/2 so the vertical throw is recognised as such.
-        let rad = if angle_deg == 90.0 {
-            std::f64::consts::FRAC_PI_2
-        } else {
-            angle_deg.to_radians()
-        };
-        Self::new(speed_m_s, rad)
+        Self::new(speed_m_s, angle_rad_from_degrees(angle_deg)?)
     }
 
     /// A launch from its velocity components (vx ≥ 0, vy > 0), m/s.
