@@ -98,14 +98,9 @@ pub struct MonteCarloArgs {
     #[arg(long, value_enum, default_value_t = DistributionFlag::Gaussian)]
     pub distribution: DistributionFlag,
 
-    /// Degrees of freedom of --distribution student-t (> 2).
-    #[arg(
-        long,
-        value_name = "NU",
-        default_value_t = 4.0,
-        allow_negative_numbers = true
-    )]
-    pub nu: f64,
+    /// Degrees of freedom of --distribution student-t (> 2; default 4).
+    #[arg(long, value_name = "NU", allow_negative_numbers = true)]
+    pub nu: Option<f64>,
 
     /// Corrected fraction c of the last catch timing error, in [0, 2): 1 = independent
     /// release errors (default), 0 = a late catch delays the rethrow as much, > 1 over-corrects.
@@ -140,30 +135,41 @@ pub struct MonteCarloArgs {
     pub min_phase_fraction: f64,
 
     /// Trials K (≥ 1).
-    #[arg(long, value_name = "K", default_value_t = noise::DEFAULT_TRIALS)]
-    pub trials: u64,
+    #[arg(long, value_name = "K", default_value_t = noise::DEFAULT_TRIALS as i128, allow_negative_numbers = true)]
+    pub trials: i128,
 
-    /// Throws per trial N, in [1, 1e8].
-    #[arg(long, value_name = "N", default_value_t = noise::DEFAULT_THROWS)]
-    pub throws: u64,
+    /// Throws per trial N, in [1, 1e6].
+    #[arg(long, value_name = "N", default_value_t = noise::DEFAULT_THROWS as i128, allow_negative_numbers = true)]
+    pub throws: i128,
+
+    /// Run even if trials × throws (× the sweep's values) is more than 1e10 throws in
+    /// all (about an hour on two cores).
+    #[arg(long)]
+    pub no_work_limit: bool,
 
     /// Seed of the random streams (one stream per trial).
     #[arg(long, value_name = "SEED", default_value_t = noise::DEFAULT_SEED)]
     pub seed: u64,
 
-    /// Worker threads (default: all cores). The result does not depend on it.
-    #[arg(long, value_name = "N")]
-    pub threads: Option<usize>,
+    /// Worker threads, in [1, 4096] (default: all cores). The result does not depend on it.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub threads: Option<i128>,
 
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
 
     /// Run only slice I of N of the trials and print the shard document (for `cascade merge`).
-    #[arg(long, value_name = "I/N", conflicts_with = "sweep")]
+    #[arg(
+        long,
+        value_name = "I/N",
+        conflicts_with_all = ["sweep", "json", "plot"],
+        allow_hyphen_values = true
+    )]
     pub shard: Option<String>,
 
-    /// Write the output (result or shard) to this file, whole or not at all, instead of stdout.
+    /// Write the result (a run's or a sweep's JSON) to this file as well, or the shard
+    /// document instead of stdout; whole or not at all.
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
 
@@ -176,7 +182,8 @@ pub struct MonteCarloArgs {
         long,
         value_name = "A,B,..",
         value_delimiter = ',',
-        allow_negative_numbers = true
+        allow_negative_numbers = true,
+        requires = "sweep"
     )]
     pub values: Vec<f64>,
 
@@ -218,15 +225,23 @@ fn build(a: &MonteCarloArgs) -> Result<MonteCarlo, UserError> {
     if let Some(r) = a.ball_radius {
         criteria = criteria.with_ball_radius_m(r)?;
     }
+    let distribution = match (a.distribution, a.nu) {
+        (DistributionFlag::Gaussian, None) => Distribution::Gaussian,
+        (DistributionFlag::Gaussian, Some(_)) => {
+            return Err(UserError(
+                "--nu is the degrees of freedom of --distribution student-t; it has no meaning for gaussian errors".into(),
+            ))
+        }
+        (DistributionFlag::StudentT, nu) => Distribution::StudentT {
+            nu: nu.unwrap_or(4.0),
+        },
+    };
     let noise = Noise::default()
         .with_sigma_time_s(a.sigma_time)?
         .with_sigma_speed_m_s(a.sigma_speed)?
         .with_sigma_angle_deg(a.sigma_angle)?
         .with_speed_angle_correlation(a.speed_angle_correlation)?
-        .with_distribution(match a.distribution {
-            DistributionFlag::Gaussian => Distribution::Gaussian,
-            DistributionFlag::StudentT => Distribution::StudentT { nu: a.nu },
-        })?
+        .with_distribution(distribution)?
         .with_timing_correction(a.timing_correction)?;
     let criteria = criteria
         .with_reach_radius_m(a.reach_radius)?
@@ -239,27 +254,49 @@ fn build(a: &MonteCarloArgs) -> Result<MonteCarlo, UserError> {
         .map(|p| p.speed_m_s)
         .fold(0.0, f64::max);
     a.model.describe(&model, top_speed, &mut description);
-    Ok(MonteCarlo::builder()
+    let threads = match a.threads {
+        Some(t) => Some(Param::Threads.check_whole(t)? as usize),
+        None => None,
+    };
+    MonteCarlo::builder()
         .noise(noise)
         .criteria(criteria)
-        .trials(a.trials)
-        .throws(a.throws)
+        .trials(Param::Trials.check_whole(a.trials)?)
+        .throws(Param::Throws.check_whole(a.throws)?)
         .seed(a.seed)
-        .threads(a.threads)
+        .threads(threads)
+        .work_limit((!a.no_work_limit).then_some(noise::DEFAULT_WORK_LIMIT))
         .model_description(description)
-        .build(&juggle)?)
+        .build(&juggle)
+        .map_err(|e| noise_error(e, a.values.len()))
 }
 
-fn bad_shard(s: &str) -> UserError {
-    UserError(format!("--shard must be I/N with 0 <= I < N, got {s}"))
-}
-
-/// The I and N of `--shard I/N` (the library says whether slice I of N exists).
-fn parse_shard(s: &str) -> Result<(u64, u64), UserError> {
-    let (i, n) = s.split_once('/').ok_or_else(|| bad_shard(s))?;
-    match (i.trim().parse(), n.trim().parse()) {
-        (Ok(i), Ok(n)) => Ok((i, n)),
-        _ => Err(bad_shard(s)),
+/// A library error under the flags that set what it names.
+fn noise_error(e: NoiseError, values: usize) -> UserError {
+    match e {
+        NoiseError::TooMuchWork {
+            trials,
+            throws,
+            points,
+            limit,
+        } => {
+            let sweep = if points > 1 {
+                format!(" × {values} --values")
+            } else {
+                String::new()
+            };
+            UserError(format!(
+                "--trials {trials} × --throws {throws}{sweep} is {} throws in all, more than the limit of {limit}: lower them, or pass --no-work-limit to run it anyway",
+                trials as u128 * throws as u128 * points as u128
+            ))
+        }
+        NoiseError::ShardSpec { spec } => UserError(format!(
+            "--shard must be I/N with whole numbers 0 <= I < N, got {spec:?}"
+        )),
+        NoiseError::NoSuchShard { index, count } => UserError(format!(
+            "--shard must be I/N with whole numbers 0 <= I < N, got {index}/{count}"
+        )),
+        e => flags::named(e, VALUES),
     }
 }
 
@@ -416,7 +453,7 @@ fn print_run(r: &Run, as_json: bool, plot: Option<&Path>) -> Result<(), UserErro
     let n = surv.len() - 1;
     let marks: Vec<String> = [1usize, 10, 100, 1000, 10000, 100000]
         .iter()
-        .filter(|&&j| j <= n)
+        .filter(|&&j| j < n)
         .chain(std::iter::once(&n))
         .map(|&j| format!("{j}: {}", sig(surv[j], 4)))
         .collect();
@@ -472,7 +509,10 @@ pub fn run(a: MonteCarloArgs) -> Result<(), UserError> {
         let sweep = with_progress(a.quiet, mc.trials(), &labels, |done| {
             mc.sweep(level, &a.values, Some(done))
         })
-        .map_err(|e| flags::named(e, VALUES))?;
+        .map_err(|e| noise_error(e, a.values.len()))?;
+        if let Some(out) = &a.output {
+            emit_text(&(serde_json::to_string_pretty(&sweep)? + "\n"), Some(out))?;
+        }
         return print_sweep(&sweep, a.json, a.plot.as_deref());
     }
     let Some(spec) = &a.shard else {
@@ -484,11 +524,8 @@ pub fn run(a: MonteCarloArgs) -> Result<(), UserError> {
         }
         return print_run(&run, a.json, a.plot.as_deref());
     };
-    let (i, n) = parse_shard(spec)?;
-    let slice = mc.slice(i, n).map_err(|e| match e {
-        NoiseError::NoSuchShard { .. } => bad_shard(spec),
-        e => e.into(),
-    })?;
+    let (i, n) = noise::parse_shard(spec).map_err(|e| noise_error(e, 0))?;
+    let slice = mc.slice(i, n).map_err(|e| noise_error(e, 0))?;
     let size = slice.trials_end - slice.trials_start;
     let shard = with_progress(a.quiet, size, &[String::new()], |done| {
         mc.run_shard(i, n, Some(done))
@@ -501,9 +538,10 @@ pub fn merge(a: MergeArgs) -> Result<(), UserError> {
     let mut shards = Vec::new();
     for p in &a.shards {
         let name = p.display().to_string();
-        let text = std::fs::read_to_string(p)
-            .map_err(|e| UserError(format!("cannot read {name}: {e}")))?;
-        let shard = Shard::from_json(&text, &name)?;
+        let file =
+            std::fs::File::open(p).map_err(|e| UserError(format!("cannot read {name}: {e}")))?;
+        // at most the library's limit is read, whatever the file holds
+        let shard = Shard::from_reader(file, &name)?;
         shards.push((name, shard));
     }
     let run = noise::merge_named(&shards)?;

@@ -1,39 +1,167 @@
-//! Output files written whole or not at all: into a temporary file in the destination's
-//! folder, renamed over the destination only once everything was written.
+//! Output files written whole or not at all: into a temporary file beside the
+//! destination, renamed over it only once everything was written.
+//!
+//! - A symlink is followed to its target (also a dangling one): the temporary file goes
+//!   beside the target and replaces it, so the link stays a link.
+//! - A destination that is not a regular file (a character or block device such as
+//!   `/dev/null`, a FIFO, a socket) is written directly: renaming over it would replace
+//!   the device node with a regular file.
+//! - A directory is refused before anything is created.
+//! - The temporary file is removed on every error path (including a failed final
+//!   rename), when the program ends early (a closed pipe), and on SIGINT or SIGTERM: the
+//!   first [`AtomicFile`] installs a handler that removes every temporary file still
+//!   registered and exits with 128 + the signal (130, 143). Messages name the user's
+//!   path, never the temporary one.
 
 use crate::UserError;
-use std::fs::File;
+use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Mutex, MutexGuard, Once};
+
+/// The temporary files not yet renamed into place or removed.
+static TEMPS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// Distinguishes the temporary files of one process.
+static SERIAL: AtomicU64 = AtomicU64::new(0);
+static HANDLER: Once = Once::new();
+
+fn temps() -> MutexGuard<'static, Vec<PathBuf>> {
+    TEMPS.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Removes every registered temporary file; the guard is returned so that a caller about
+/// to exit can keep any other thread from registering a new one.
+fn remove_temps() -> MutexGuard<'static, Vec<PathBuf>> {
+    let mut t = temps();
+    for p in t.drain(..) {
+        let _ = std::fs::remove_file(p);
+    }
+    t
+}
+
+/// Ends the program with `code` after removing every temporary file (instead of
+/// `std::process::exit`, which runs no destructors).
+pub fn exit(code: i32) -> ! {
+    let _guard = remove_temps();
+    std::process::exit(code)
+}
+
+/// On SIGINT and SIGTERM: remove the temporary files, exit with 128 + the signal.
+fn install_signal_handler() {
+    HANDLER.call_once(|| {
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        // Best effort: without the handler a signal ends the program as it always did.
+        if let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) {
+            std::thread::spawn(move || {
+                if let Some(sig) = signals.forever().next() {
+                    exit(128 + sig);
+                }
+            });
+        }
+    });
+}
+
+/// `path` with every symlink followed (relative targets against the link's folder), to a
+/// file that may not exist yet.
+fn follow_links(path: &Path) -> Result<PathBuf, UserError> {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let t = std::fs::read_link(&p)
+                    .map_err(|e| UserError(format!("cannot follow {}: {e}", path.display())))?;
+                p = match p.parent() {
+                    Some(d) if t.is_relative() => d.join(t),
+                    _ => t,
+                };
+            }
+            _ => return Ok(p),
+        }
+    }
+    Err(UserError(format!(
+        "cannot follow {}: too many levels of symbolic links",
+        path.display()
+    )))
+}
 
 /// A file being written; becomes `path` on [`AtomicFile::commit`], vanishes if dropped.
 pub struct AtomicFile {
-    tmp: PathBuf,
+    /// The temporary file; None when writing a device or FIFO directly.
+    tmp: Option<PathBuf>,
+    /// The file the temporary one replaces (`path` with its symlinks followed).
+    target: PathBuf,
+    /// The path as the user gave it: the one messages name.
     path: PathBuf,
     writer: Option<BufWriter<File>>,
+    committed: bool,
 }
 
 impl AtomicFile {
-    /// Starts writing `path` (through a hidden temporary file beside it).
+    /// Starts writing `path`: through a hidden temporary file beside it (beside its
+    /// target if it is a symlink), or directly if it is a device or FIFO.
     pub fn create(path: &Path) -> Result<Self, UserError> {
-        let dir = match path.parent() {
+        let shown = path.display();
+        let cannot = |e: std::io::Error| UserError(format!("cannot create {shown}: {e}"));
+        let target = follow_links(path)?;
+        let existing = match std::fs::metadata(&target) {
+            Ok(m) => Some(m),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => return Err(cannot(e)),
+        };
+        if let Some(m) = &existing {
+            if m.is_dir() {
+                return Err(UserError(format!(
+                    "cannot write {shown}: it is a directory"
+                )));
+            }
+            if !m.is_file() {
+                let file = OpenOptions::new()
+                    .write(true)
+                    .open(&target)
+                    .map_err(cannot)?;
+                return Ok(Self {
+                    tmp: None,
+                    target,
+                    path: path.to_path_buf(),
+                    writer: Some(BufWriter::with_capacity(1 << 20, file)),
+                    committed: false,
+                });
+            }
+        }
+        let name = target
+            .file_name()
+            .ok_or_else(|| UserError(format!("output path {shown} names no file")))?;
+        let dir = match target.parent() {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        let name = path
-            .file_name()
-            .ok_or_else(|| UserError(format!("output path {} names no file", path.display())))?;
         let tmp = dir.join(format!(
-            ".{}.{}.tmp",
+            ".{}.{}.{}.tmp",
             name.to_string_lossy(),
-            std::process::id()
+            std::process::id(),
+            SERIAL.fetch_add(1, Ordering::Relaxed)
         ));
-        let file = File::create(&tmp)
-            .map_err(|e| UserError(format!("cannot create {}: {e}", tmp.display())))?;
+        install_signal_handler();
+        // registered before it exists, so that a signal can never leave it behind
+        temps().push(tmp.clone());
+        let file = match OpenOptions::new().write(true).create_new(true).open(&tmp) {
+            Ok(f) => f,
+            Err(e) => {
+                unregister(&tmp);
+                return Err(cannot(e));
+            }
+        };
+        if let Some(m) = &existing {
+            // the replacement keeps the permissions of the file it replaces
+            let _ = file.set_permissions(m.permissions());
+        }
         Ok(Self {
-            tmp,
+            tmp: Some(tmp),
+            target,
             path: path.to_path_buf(),
             writer: Some(BufWriter::with_capacity(1 << 20, file)),
+            committed: false,
         })
     }
 
@@ -42,29 +170,42 @@ impl AtomicFile {
         self.writer.as_mut().expect("writer present until commit")
     }
 
-    /// Flushes, syncs and renames the file into place.
+    /// Flushes, syncs and renames the file into place (a device or FIFO: flushes). On
+    /// error the temporary file is removed and the destination is untouched.
     pub fn commit(mut self) -> Result<(), UserError> {
+        let shown = self.path.display().to_string();
         let w = self.writer.take().expect("writer present until commit");
-        let file = w.into_inner().map_err(|e| {
-            UserError(format!(
-                "cannot write {}: {}",
-                self.path.display(),
-                e.error()
-            ))
-        })?;
+        let file = w
+            .into_inner()
+            .map_err(|e| UserError(format!("cannot write {shown}: {}", e.error())))?;
+        let Some(tmp) = &self.tmp else {
+            self.committed = true;
+            return Ok(());
+        };
         file.sync_all()
-            .map_err(|e| UserError(format!("cannot write {}: {e}", self.path.display())))?;
-        std::fs::rename(&self.tmp, &self.path)
-            .map_err(|e| UserError(format!("cannot rename into {}: {e}", self.path.display())))?;
+            .map_err(|e| UserError(format!("cannot write {shown}: {e}")))?;
+        drop(file);
+        // under the lock: a signal either removes the temporary file before the rename
+        // or finds it renamed (the destination then is whole)
+        let mut t = temps();
+        std::fs::rename(tmp, &self.target)
+            .map_err(|e| UserError(format!("cannot write {shown}: {e}")))?;
+        t.retain(|p| p != tmp);
+        self.committed = true;
         Ok(())
     }
 }
 
+fn unregister(tmp: &Path) {
+    temps().retain(|p| p != tmp);
+}
+
 impl Drop for AtomicFile {
     fn drop(&mut self) {
-        if self.writer.is_some() {
-            self.writer = None;
-            let _ = std::fs::remove_file(&self.tmp);
+        self.writer = None;
+        if let (Some(tmp), false) = (&self.tmp, self.committed) {
+            let _ = std::fs::remove_file(tmp);
+            unregister(tmp);
         }
     }
 }
@@ -128,7 +269,7 @@ pub fn emit(line: std::fmt::Arguments<'_>) -> Result<(), UserError> {
     let mut out = std::io::stdout().lock();
     match out.write_fmt(line).and_then(|_| out.write_all(b"\n")) {
         Ok(()) => Ok(()),
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => exit(0),
         Err(e) => Err(UserError(format!("cannot write to stdout: {e}"))),
     }
 }
@@ -146,7 +287,7 @@ macro_rules! outln {
 pub fn check_write(r: std::io::Result<()>) -> Result<(), UserError> {
     match r {
         Ok(()) => Ok(()),
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => exit(0),
         Err(e) => Err(UserError(format!("cannot write the output: {e}"))),
     }
 }

@@ -221,7 +221,7 @@ params! {
     /// Monte Carlo trials K.
     Trials => "number of trials", "", Range::at_least(1.0).whole();
     /// Throws per Monte Carlo trial N.
-    Throws => "throws per trial", "", Range::new(1.0, true, 1e8, true).whole();
+    Throws => "throws per trial", "", Range::new(1.0, true, 1e6, true).whole().because("a count is kept per throw");
     /// Worker threads.
     Threads => "number of threads", "", Range::new(1.0, true, 4096.0, true).whole();
     /// Relative tolerance of a numerical method.
@@ -279,6 +279,22 @@ impl Param {
     pub fn check_count(self, v: i64) -> Result<u32, ParamError> {
         match u32::try_from(v) {
             Ok(n) if self.range().contains(v as f64) => Ok(n),
+            _ => Err(ParamError {
+                parameter: self,
+                value: v as f64,
+                range: self.range(),
+            }),
+        }
+    }
+}
+
+impl Param {
+    /// A whole-number count (trials, throws, threads) given as a wide signed integer
+    /// (so that -1 or 2^64 reach the range check): `v` as `u64` if it lies in this
+    /// parameter's range, else the error naming it.
+    pub fn check_whole(self, v: i128) -> Result<u64, ParamError> {
+        match u64::try_from(v) {
+            Ok(n) if self.range().contains(n as f64) => Ok(n),
             _ => Err(ParamError {
                 parameter: self,
                 value: v as f64,

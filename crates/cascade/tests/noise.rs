@@ -552,16 +552,30 @@ fn merge_refuses_what_is_not_one_run() {
         "shard 0/3 is given twice (a2)",
     );
 
-    // a shard that claims index 1 but holds trials 0..100 overlaps shard 0
+    // a shard that claims index 1 but holds trials 0..100 is not slice 1/3 (100..200)
     let overlap = edited(a, "o", |v| v["shard"]["index"] = 1.into()).unwrap();
     check(
         named(&[("a", a), ("o", &overlap), ("c", c)]),
-        MergeError::Overlap {
+        MergeError::WrongSlice {
             file: "o".into(),
+            index: 1,
+            count: 3,
             start: 0,
             end: 100,
+            trials: 301,
         },
-        "o overlaps another shard (trials 0..100)",
+        "o: trials 0..100 are not shard 1/3 of 301 trials",
+    );
+    // an index at or beyond the count
+    let beyond = edited(c, "i", |v| v["shard"]["index"] = 3.into()).unwrap();
+    check(
+        named(&[("a", a), ("b", b), ("i", &beyond)]),
+        MergeError::NoSuchSlice {
+            file: "i".into(),
+            index: 3,
+            count: 3,
+        },
+        "i: there is no shard 3/3: the index must be below the count",
     );
 
     // another seed is another run
@@ -629,7 +643,7 @@ fn merge_refuses_what_is_not_one_run() {
     .unwrap();
     assert!(matches!(
         named(&[("a", a), ("t", &extra), ("c", c)]),
-        MergeError::TotalsMismatch { .. }
+        MergeError::Inconsistent { .. }
     ));
     // a histogram of 5 bins instead of 82
     let bins = edited(b, "t", |v| {

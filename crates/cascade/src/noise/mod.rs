@@ -167,6 +167,24 @@ pub enum NoiseError {
         /// The number of shards.
         count: u64,
     },
+    /// `I/N` is not two whole numbers separated by a slash.
+    #[error("a shard must be I/N with whole numbers 0 <= I < N, got {spec:?}")]
+    ShardSpec {
+        /// What was given (at most 40 characters of it).
+        spec: String,
+    },
+    /// K trials × N throws (× the points of a sweep) is more than the work limit.
+    #[error("{}", work_text(*.trials, *.throws, *.points, *.limit))]
+    TooMuchWork {
+        /// Trials K.
+        trials: u64,
+        /// Throws per trial N.
+        throws: u64,
+        /// Runs of K trials (the values of a sweep; 1 otherwise).
+        points: u64,
+        /// The limit ([`Builder::work_limit`]).
+        limit: u128,
+    },
     /// The worker threads could not be started.
     #[error("cannot start the worker threads: {0}")]
     Threads(String),
@@ -425,6 +443,39 @@ impl std::fmt::Display for Cause {
     }
 }
 
+/// "K trials × N throws (× P points) is T throws in all, more than the limit of L".
+fn work_text(trials: u64, throws: u64, points: u64, limit: u128) -> String {
+    let all = trials as u128 * throws as u128 * points as u128;
+    let points = if points > 1 {
+        format!(" × {points} points")
+    } else {
+        String::new()
+    };
+    format!(
+        "{trials} trials × {throws} throws{points} is {all} throws in all, more than the limit of {limit}"
+    )
+}
+
+/// K × N × points against the limit.
+fn check_work(
+    limit: Option<u128>,
+    trials: u64,
+    throws: u64,
+    points: u64,
+) -> Result<(), NoiseError> {
+    match limit {
+        Some(limit) if trials as u128 * throws as u128 * points as u128 > limit => {
+            Err(NoiseError::TooMuchWork {
+                trials,
+                throws,
+                points,
+                limit,
+            })
+        }
+        _ => Ok(()),
+    }
+}
+
 /// One planned throw, ready to perturb.
 #[derive(Clone, Debug)]
 pub(crate) struct Planned {
@@ -457,6 +508,28 @@ pub const DEFAULT_TRIALS: u64 = 1000;
 pub const DEFAULT_THROWS: u64 = 1000;
 /// The seed by default.
 pub const DEFAULT_SEED: u64 = 1;
+/// Most throws a run (K × N, times the points of a sweep) may fly by default: 10^10,
+/// about an hour on two cores. [`Builder::work_limit`] raises or lifts it.
+pub const DEFAULT_WORK_LIMIT: u128 = 10_000_000_000;
+
+/// The slice `I/N` (text such as `"2/8"`): two whole numbers; whether slice I of N
+/// exists is [`MonteCarlo::slice`]'s to say ([`NoiseError::NoSuchShard`]).
+///
+/// ```
+/// use cascade::noise::{parse_shard, NoiseError};
+/// assert_eq!(parse_shard(" 2/8").unwrap(), (2, 8));
+/// assert!(matches!(parse_shard("-1/2"), Err(NoiseError::ShardSpec { .. })));
+/// ```
+pub fn parse_shard(spec: &str) -> Result<(u64, u64), NoiseError> {
+    let bad = || NoiseError::ShardSpec {
+        spec: spec.chars().take(40).collect(),
+    };
+    let (i, n) = spec.split_once('/').ok_or_else(bad)?;
+    match (i.trim().parse(), n.trim().parse()) {
+        (Ok(i), Ok(n)) => Ok((i, n)),
+        _ => Err(bad()),
+    }
+}
 
 /// The settings of a [`MonteCarlo`] run; [`build`](Builder::build) checks them against
 /// a pattern. Defaults: no noise ([`Noise::default`]), [`Criteria::default`],
@@ -471,6 +544,7 @@ pub struct Builder {
     seed: u64,
     threads: Option<usize>,
     model_description: Option<serde_json::Map<String, serde_json::Value>>,
+    work_limit: Option<u128>,
 }
 
 impl Default for Builder {
@@ -483,6 +557,7 @@ impl Default for Builder {
             seed: DEFAULT_SEED,
             threads: None,
             model_description: None,
+            work_limit: Some(DEFAULT_WORK_LIMIT),
         }
     }
 }
@@ -525,6 +600,14 @@ impl Builder {
         self
     }
 
+    /// The most throws a run may fly in all (K × N, times the points of a sweep):
+    /// [`DEFAULT_WORK_LIMIT`] by default, None for no limit. Beyond it `build` (or
+    /// `sweep`) refuses with [`NoiseError::TooMuchWork`].
+    pub fn work_limit(mut self, limit: Option<u128>) -> Self {
+        self.work_limit = limit;
+        self
+    }
+
     /// How the run's [`Parameters`] describe the flight model (a JSON object, compared
     /// when shards are merged); by default `{"gravity_m_s2": g, "model": name}`.
     pub fn model_description(mut self, d: serde_json::Map<String, serde_json::Value>) -> Self {
@@ -564,6 +647,7 @@ pub struct MonteCarlo<M: FlightModel + Clone = Model> {
     pub(crate) throws: u64,
     pub(crate) seed: u64,
     pub(crate) threads: Option<usize>,
+    pub(crate) work_limit: Option<u128>,
     pub(crate) parameters: Parameters,
 }
 
@@ -581,6 +665,7 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
         if let Some(t) = b.threads {
             Param::Threads.check(t as f64)?;
         }
+        check_work(b.work_limit, b.trials, b.throws, 1)?;
         let ball_radius_m = b
             .criteria
             .ball_radius_m
@@ -683,6 +768,7 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
             throws: b.throws,
             seed: b.seed,
             threads: b.threads,
+            work_limit: b.work_limit,
             parameters,
         };
         // the nominal pattern: no noise, long enough to reach its steady state
@@ -856,6 +942,12 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
         values: &[f64],
         progress: Option<&AtomicU64>,
     ) -> Result<Sweep, NoiseError> {
+        check_work(
+            self.work_limit,
+            self.trials,
+            self.throws,
+            values.len() as u64,
+        )?;
         let noises = values
             .iter()
             .map(|&v| self.noise.with_level(level, v))

@@ -33,6 +33,10 @@ use thiserror::Error;
 pub const FORMAT: &str = "cascade-montecarlo-shard";
 /// The `version` member of a shard document.
 pub const VERSION: u64 = 1;
+/// The largest shard document read, bytes: 64 MiB. A shard holds one count per throw
+/// (N ≤ 10^6, at most 21 bytes each) besides a few kilobytes, so a real one is below
+/// 22 MB.
+pub const MAX_SHARD_BYTES: u64 = 64 << 20;
 
 /// Everything that defines a run: two shards belong to the same run exactly when these
 /// (and the bounds derived from them) are equal.
@@ -224,20 +228,39 @@ impl Shard {
     /// Reads a shard document; `name` (a file name, say) stands for it in the errors.
     /// Checks the format and version, then the members; whether the shard fits the
     /// others is [`merge`]'s to check.
+    ///
+    /// A document longer than [`MAX_SHARD_BYTES`] is refused unread
+    /// ([`MergeError::TooLarge`]); the text is read straight into the shard's types (no
+    /// intermediate tree), so memory stays near the document's size.
     pub fn from_json(text: &str, name: &str) -> Result<Shard, MergeError> {
-        use serde_json::Value;
         let file = || name.to_string();
-        let v: Value = serde_json::from_str(text).map_err(|e| MergeError::NotJson {
+        if text.len() as u64 > MAX_SHARD_BYTES {
+            return Err(MergeError::TooLarge {
+                file: file(),
+                limit: MAX_SHARD_BYTES,
+            });
+        }
+        serde_json::from_str::<serde::de::IgnoredAny>(text).map_err(|e| MergeError::NotJson {
             file: file(),
             message: e.to_string(),
         })?;
-        if v.get("format").and_then(Value::as_str) != Some(FORMAT)
-            || v.get("version").and_then(Value::as_u64) != Some(VERSION)
-        {
-            return Err(MergeError::WrongFormat { file: file() });
+        match serde_json::from_str::<Head>(text) {
+            Ok(Head {
+                format: Probe::Text(f),
+                version: Probe::Whole(VERSION),
+            }) if f == FORMAT => {}
+            _ => return Err(MergeError::WrongFormat { file: file() }),
         }
-        serde_json::from_value(v).map_err(|e| {
+        serde_json::from_str(text).map_err(|e| {
+            // serde_json appends " at line L column C"
             let m = e.to_string();
+            let m = m.rsplit_once(" at line ").map_or(m.as_str(), |(a, _)| a);
+            // never echo a huge member back in full
+            let m: String = if m.chars().count() > 120 {
+                m.chars().take(120).chain("…".chars()).collect()
+            } else {
+                m.to_string()
+            };
             // "missing field `sum_q`" names the member as "sum_q"
             let what = m
                 .strip_prefix("missing field `")
@@ -245,6 +268,31 @@ impl Shard {
                 .map_or_else(|| m.clone(), str::to_string);
             MergeError::Malformed { file: file(), what }
         })
+    }
+
+    /// Reads a shard document from `r` (a file, say), at most [`MAX_SHARD_BYTES`] of it:
+    /// a longer one is refused with [`MergeError::TooLarge`] after reading one byte more
+    /// than the limit, so memory stays bounded whatever `r` holds.
+    pub fn from_reader(r: impl std::io::Read, name: &str) -> Result<Shard, MergeError> {
+        use std::io::Read;
+        let mut bytes = Vec::new();
+        r.take(MAX_SHARD_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(|e| MergeError::Read {
+                file: name.to_string(),
+                message: e.to_string(),
+            })?;
+        if bytes.len() as u64 > MAX_SHARD_BYTES {
+            return Err(MergeError::TooLarge {
+                file: name.to_string(),
+                limit: MAX_SHARD_BYTES,
+            });
+        }
+        let text = String::from_utf8(bytes).map_err(|e| MergeError::NotJson {
+            file: name.to_string(),
+            message: format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        })?;
+        Self::from_json(&text, name)
     }
 
     /// Whether `o` comes from the same run: equal parameters and bounds, compared as the
@@ -260,6 +308,65 @@ impl Shard {
     }
 }
 
+/// The two members that say what a document is, read without the rest.
+#[derive(Deserialize)]
+struct Head {
+    #[serde(default)]
+    format: Probe,
+    #[serde(default)]
+    version: Probe,
+}
+
+/// A JSON value, kept only if it is a string or a whole number (anything else is skipped
+/// unread, so that a huge member costs no memory).
+#[derive(Default)]
+enum Probe {
+    Text(String),
+    Whole(u64),
+    #[default]
+    Other,
+}
+
+impl<'de> Deserialize<'de> for Probe {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::{IgnoredAny, MapAccess, SeqAccess, Visitor};
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Probe;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("any JSON value")
+            }
+            fn visit_str<E>(self, v: &str) -> Result<Probe, E> {
+                Ok(Probe::Text(v.to_string()))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<Probe, E> {
+                Ok(Probe::Whole(v))
+            }
+            fn visit_i64<E>(self, _: i64) -> Result<Probe, E> {
+                Ok(Probe::Other)
+            }
+            fn visit_f64<E>(self, _: f64) -> Result<Probe, E> {
+                Ok(Probe::Other)
+            }
+            fn visit_bool<E>(self, _: bool) -> Result<Probe, E> {
+                Ok(Probe::Other)
+            }
+            fn visit_unit<E>(self) -> Result<Probe, E> {
+                Ok(Probe::Other)
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<Probe, A::Error> {
+                while a.next_element::<IgnoredAny>()?.is_some() {}
+                Ok(Probe::Other)
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut a: A) -> Result<Probe, A::Error> {
+                while a.next_entry::<IgnoredAny, IgnoredAny>()?.is_some() {}
+                Ok(Probe::Other)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
 /// Why shards cannot be merged (or a shard document cannot be read). Each names the
 /// shards involved by the names they were given ([`merge_named`], [`Shard::from_json`]).
 #[derive(Clone, Debug, Error, PartialEq, Eq)]
@@ -267,6 +374,22 @@ pub enum MergeError {
     /// No shard was given.
     #[error("no shards to merge")]
     NoShards,
+    /// The document is longer than [`MAX_SHARD_BYTES`].
+    #[error("{file}: larger than a shard can be ({limit} bytes at most)")]
+    TooLarge {
+        /// The shard's name.
+        file: String,
+        /// The limit, bytes.
+        limit: u64,
+    },
+    /// The document could not be read.
+    #[error("cannot read {file}: {message}")]
+    Read {
+        /// The shard's name.
+        file: String,
+        /// The reader's message.
+        message: String,
+    },
     /// The document is not JSON.
     #[error("{file}: not JSON: {message}")]
     NotJson {
@@ -292,6 +415,47 @@ pub enum MergeError {
     /// The totals count other trials than the slice holds, or another N than the run's.
     #[error("{file}: not a montecarlo shard (totals do not match the slice)")]
     TotalsMismatch {
+        /// The shard's name.
+        file: String,
+    },
+    /// The slice index is not below the count (or the count is 0).
+    #[error("{file}: there is no shard {index}/{count}: the index must be below the count")]
+    NoSuchSlice {
+        /// The shard's name.
+        file: String,
+        /// Its index.
+        index: u64,
+        /// Its count.
+        count: u64,
+    },
+    /// The slice's trials are not slice I of N of the run's K trials.
+    #[error("{file}: trials {start}..{end} are not shard {index}/{count} of {trials} trials")]
+    WrongSlice {
+        /// The shard's name.
+        file: String,
+        /// Its index.
+        index: u64,
+        /// Its count.
+        count: u64,
+        /// Its first trial.
+        start: u64,
+        /// One past its last trial.
+        end: u64,
+        /// The run's trials K.
+        trials: u64,
+    },
+    /// The totals do not add up: failures by cause and by throw, survivors, throws
+    /// completed and histograms must all count the same trials.
+    #[error("{file}: the totals do not add up ({what})")]
+    Inconsistent {
+        /// The shard's name.
+        file: String,
+        /// What does not add up.
+        what: String,
+    },
+    /// Added to the others, a count would overflow its integer.
+    #[error("{file}: its counts added to the others' overflow")]
+    Overflow {
         /// The shard's name.
         file: String,
     },
@@ -391,6 +555,13 @@ fn combine(shards: &[(String, &Shard)]) -> Result<Run, MergeError> {
                 count: sl.count,
             });
         }
+        if sl.index >= sl.count {
+            return Err(MergeError::NoSuchSlice {
+                file: file(),
+                index: sl.index,
+                count: sl.count,
+            });
+        }
         if !indices.insert(sl.index) {
             return Err(MergeError::GivenTwice {
                 file: file(),
@@ -407,12 +578,23 @@ fn combine(shards: &[(String, &Shard)]) -> Result<Run, MergeError> {
                 });
             }
         }
-        if sl.trials_end.checked_sub(sl.trials_start) != Some(t.trials)
+        if sl != Slice::of(s.parameters.trials, sl.index, sl.count) {
+            return Err(MergeError::WrongSlice {
+                file: file(),
+                index: sl.index,
+                count: sl.count,
+                start: sl.trials_start,
+                end: sl.trials_end,
+                trials: s.parameters.trials,
+            });
+        }
+        if sl.trials_end - sl.trials_start != t.trials
             || t.failures_at.len() as u64 != s.parameters.throws
-            || !t.consistent()
         {
             return Err(MergeError::TotalsMismatch { file: file() });
         }
+        t.check()
+            .map_err(|what| MergeError::Inconsistent { file: file(), what })?;
         covered.push((sl.trials_start, sl.trials_end, name));
         match &mut total {
             None => total = Some(t.clone()),
@@ -428,7 +610,9 @@ fn combine(shards: &[(String, &Shard)]) -> Result<Run, MergeError> {
                         });
                     }
                 }
-                a.merge(t)
+                *a = a
+                    .checked_merge(t)
+                    .ok_or_else(|| MergeError::Overflow { file: file() })?;
             }
         }
     }

@@ -85,29 +85,80 @@ impl Histogram {
         } else {
             ((v / QUANTUM).round() as i64).clamp(-CLAMP_Q, CLAMP_Q)
         };
-        let k = q - self.lo_q;
+        // i128: a lower edge saturated at i64::MIN (a beat of years) cannot overflow
+        let k = q as i128 - self.lo_q as i128;
         let bin = if k < 0 {
             0
         } else {
-            ((k / self.width_q) as usize + 1).min(BINS + 1)
+            ((k / self.width_q.max(1) as i128).min(BINS as i128) as usize + 1).min(BINS + 1)
         };
         self.counts[bin] += 1;
         self.sum_q += q as i128;
         self.sum_sq_q += (q as i128) * (q as i128);
     }
 
-    /// Adds another histogram with the same edges.
+    /// Adds another histogram with the same edges (saturating: counts of one run's
+    /// trials cannot reach the integers' limits; [`checked_merge`](Self::checked_merge)
+    /// says whether they would).
     pub fn merge(&mut self, o: &Histogram) {
         for (a, b) in self.counts.iter_mut().zip(&o.counts) {
-            *a += b;
+            *a = a.saturating_add(*b);
         }
-        self.sum_q += o.sum_q;
-        self.sum_sq_q += o.sum_sq_q;
+        self.sum_q = self.sum_q.saturating_add(o.sum_q);
+        self.sum_sq_q = self.sum_sq_q.saturating_add(o.sum_sq_q);
     }
 
-    /// Number of values.
+    /// The sum of this and `o` (same edges), or None if a count or sum would overflow.
+    pub fn checked_merge(&self, o: &Histogram) -> Option<Histogram> {
+        let counts = (self.counts.iter().zip(&o.counts))
+            .map(|(a, b)| a.checked_add(*b))
+            .collect::<Option<Vec<u64>>>()?;
+        Some(Histogram {
+            counts,
+            sum_q: self.sum_q.checked_add(o.sum_q)?,
+            sum_sq_q: self.sum_sq_q.checked_add(o.sum_sq_q)?,
+            ..*self
+        })
+    }
+
+    /// Number of values (saturating; [`check`](Self::check) says whether it fits).
     pub fn n(&self) -> u64 {
-        self.counts.iter().sum()
+        self.counts.iter().fold(0u64, |a, &c| a.saturating_add(c))
+    }
+
+    /// Whether this can be a histogram of values added with [`add`](Self::add): BINS + 2
+    /// counts whose sum fits, a positive width, edges that fit, and sums that the counts
+    /// can make (each value is within ±1000 s or m: abs(Σq) ≤ n·1e12, 0 ≤ Σq² ≤ n·1e24).
+    pub fn check(&self) -> Result<(), String> {
+        if self.counts.len() != BINS + 2 {
+            return Err(format!(
+                "{} counts instead of {}",
+                self.counts.len(),
+                BINS + 2
+            ));
+        }
+        let n = (self.counts.iter())
+            .try_fold(0u64, |a, &c| a.checked_add(c))
+            .ok_or("the counts add up beyond 2^64")?;
+        if self.width_q < 1
+            || (self.width_q as i128 * BINS as i128 + self.lo_q as i128) > i64::MAX as i128
+        {
+            return Err(format!("bin width {} from {}", self.width_q, self.lo_q));
+        }
+        let n = n as i128;
+        let clamp = CLAMP_Q as i128;
+        let sum_ok =
+            n.checked_mul(clamp).is_none_or(|m| self.sum_q.abs() <= m) && self.sum_q != i128::MIN;
+        let sq_ok = self.sum_sq_q >= 0
+            && n.checked_mul(clamp * clamp)
+                .is_none_or(|m| self.sum_sq_q <= m);
+        if !(sum_ok && sq_ok) {
+            return Err(format!(
+                "sums {} and {} of {n} values",
+                self.sum_q, self.sum_sq_q
+            ));
+        }
+        Ok(())
     }
 
     /// Mean, SI units (None if empty).
@@ -128,15 +179,24 @@ impl Histogram {
         if n == 0 {
             return None;
         }
-        // n²·var = n·Σx² - (Σx)², exact in integers
-        let num = n * self.sum_sq_q - self.sum_q * self.sum_q;
-        Some((num.max(0) as f64).sqrt() / n as f64 * QUANTUM)
+        // n²·var = n·Σx² - (Σx)², exact in integers where they fit, else in floats
+        let exact = (n.checked_mul(self.sum_sq_q))
+            .zip(self.sum_q.checked_mul(self.sum_q))
+            .and_then(|(a, b)| a.checked_sub(b));
+        Some(match exact {
+            Some(num) => (num.max(0) as f64).sqrt() / n as f64 * QUANTUM,
+            None => {
+                let (nf, mean) = (n as f64, self.sum_q as f64 / n as f64);
+                (self.sum_sq_q as f64 / nf - mean * mean).max(0.0).sqrt() * QUANTUM
+            }
+        })
     }
 
     /// The bin edges, SI units (BINS + 1 values).
     pub fn edges(&self) -> Vec<f64> {
-        (0..=BINS as i64)
-            .map(|i| (self.lo_q + i * self.width_q) as f64 * QUANTUM)
+        // in floats: exact where the integers are below 2^53, and no overflow beyond
+        (0..=BINS)
+            .map(|i| (self.lo_q as f64 + i as f64 * self.width_q as f64) * QUANTUM)
             .collect()
     }
 
@@ -261,16 +321,39 @@ impl Totals {
     }
 
     /// Adds another set of totals for the same parameters (exact: integers only; the
-    /// caller makes sure both have the same N and bins, as [`merge`](super::merge) does).
+    /// caller makes sure both have the same N and bins, as [`merge`](super::merge) does;
+    /// saturating, see [`checked_merge`](Self::checked_merge)).
     pub fn merge(&mut self, o: &Totals) {
-        self.trials += o.trials;
+        self.trials = self.trials.saturating_add(o.trials);
         for (a, b) in self.failures_at.iter_mut().zip(&o.failures_at) {
-            *a += b;
+            *a = a.saturating_add(*b);
         }
-        self.by_cause += o.by_cause;
-        self.throws_completed += o.throws_completed;
+        let c = &mut self.by_cause;
+        c.reach = c.reach.saturating_add(o.by_cause.reach);
+        c.hand_busy = c.hand_busy.saturating_add(o.by_cause.hand_busy);
+        c.collision = c.collision.saturating_add(o.by_cause.collision);
+        self.throws_completed = self.throws_completed.saturating_add(o.throws_completed);
         self.timing.merge(&o.timing);
         self.landing.merge(&o.landing);
+    }
+
+    /// The sum of this and `o` (same N and bins), or None if any count would overflow.
+    pub fn checked_merge(&self, o: &Totals) -> Option<Totals> {
+        let c = (&self.by_cause, &o.by_cause);
+        Some(Totals {
+            by_cause: Causes {
+                collision: c.0.collision.checked_add(c.1.collision)?,
+                hand_busy: c.0.hand_busy.checked_add(c.1.hand_busy)?,
+                reach: c.0.reach.checked_add(c.1.reach)?,
+            },
+            failures_at: (self.failures_at.iter().zip(&o.failures_at))
+                .map(|(a, b)| a.checked_add(*b))
+                .collect::<Option<Vec<u64>>>()?,
+            landing: self.landing.checked_merge(&o.landing)?,
+            throws_completed: self.throws_completed.checked_add(o.throws_completed)?,
+            timing: self.timing.checked_merge(&o.timing)?,
+            trials: self.trials.checked_add(o.trials)?,
+        })
     }
 
     /// Whether the counts can be those of `trials` trials of N = `failures_at.len()`
@@ -278,26 +361,54 @@ impl Totals {
     /// trials fail than ran, and no more throws were completed or flown than N per trial
     /// (so that the survival curve and the sums derived from them cannot overflow).
     pub fn consistent(&self) -> bool {
-        let at = self
-            .failures_at
+        self.check().is_ok()
+    }
+
+    /// What [`consistent`](Self::consistent) checks, saying what does not add up: also
+    /// that the throws completed are exactly those the failures and survivors make
+    /// (Σ j·failures_at\[j\] + survivors·N), and that each histogram is one
+    /// ([`Histogram::check`]).
+    pub fn check(&self) -> Result<(), String> {
+        let at = (self.failures_at.iter())
+            .try_fold(0u64, |a, &f| a.checked_add(f))
+            .ok_or("the failures by throw add up beyond 2^64")?;
+        let c = &self.by_cause;
+        let causes = [c.hand_busy, c.collision]
             .iter()
-            .try_fold(0u64, |a, &f| a.checked_add(f));
-        let causes = [self.by_cause.hand_busy, self.by_cause.collision]
-            .iter()
-            .try_fold(self.by_cause.reach, |a, &f| a.checked_add(f));
-        let most = self.trials as u128 * self.failures_at.len() as u128;
-        let flown = |h: &Histogram| {
-            h.counts
-                .iter()
-                .try_fold(0u64, |a, &c| a.checked_add(c))
-                .is_some_and(|n| n as u128 <= most)
-        };
-        at.is_some()
-            && at == causes
-            && at.is_some_and(|f| f <= self.trials)
-            && self.throws_completed <= most
-            && flown(&self.timing)
-            && flown(&self.landing)
+            .try_fold(c.reach, |a, &f| a.checked_add(f))
+            .ok_or("the failures by cause add up beyond 2^64")?;
+        if at != causes {
+            return Err(format!("{causes} failures by cause but {at} by throw"));
+        }
+        if at > self.trials {
+            return Err(format!("{at} failures in {} trials", self.trials));
+        }
+        let n = self.failures_at.len() as u128;
+        // j < N ≤ u64, f ≤ u64: each product fits u128, and so does the sum of ≤ 2^64 of them
+        // only while it stays below the survivors' bound, checked as it goes
+        let completed = (self.failures_at.iter().enumerate())
+            .try_fold((self.trials - at) as u128 * n, |a, (j, &f)| {
+                a.checked_add(j as u128 * f as u128)
+            })
+            .ok_or("the throws completed overflow")?;
+        if completed != self.throws_completed {
+            return Err(format!(
+                "{} throws completed, but the failures and survivors make {completed}",
+                self.throws_completed
+            ));
+        }
+        let most = self.trials as u128 * n;
+        for (name, h) in [("timing", &self.timing), ("landing", &self.landing)] {
+            h.check().map_err(|e| format!("{name}: {e}"))?;
+            if h.n() as u128 > most {
+                return Err(format!(
+                    "{name}: {} values from {} trials of {n} throws",
+                    h.n(),
+                    self.trials
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Trials that failed.
@@ -312,7 +423,7 @@ impl Totals {
         let mut out = Vec::with_capacity(self.failures_at.len() + 1);
         out.push(if self.trials > 0 { 1.0 } else { 0.0 });
         for f in &self.failures_at {
-            alive -= f;
+            alive = alive.saturating_sub(*f);
             out.push(alive as f64 / self.trials.max(1) as f64);
         }
         out
@@ -329,8 +440,8 @@ impl Totals {
     pub fn median_throws_to_failure(&self) -> Option<u64> {
         let mut alive = self.trials;
         for (j, f) in self.failures_at.iter().enumerate() {
-            alive -= f;
-            if 2 * alive <= self.trials {
+            alive = alive.saturating_sub(*f);
+            if 2 * alive as u128 <= self.trials as u128 {
                 return Some(j as u64);
             }
         }
