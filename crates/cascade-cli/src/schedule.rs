@@ -5,9 +5,10 @@ use crate::output::check_write;
 use crate::rhythm_flags::RhythmFlags;
 use crate::throw::LaunchFlags;
 use crate::UserError;
+use cascade::flight::FlightModel;
 use cascade::rhythm::{Cascade, RhythmError, Schedule};
 use clap::{Args, ValueEnum};
-use serde_json::json;
+use serde::Serialize;
 use std::io::Write;
 
 /// Output format.
@@ -65,9 +66,15 @@ pub fn run(a: ScheduleArgs) -> Result<(), UserError> {
     let launch = a.launch.launch()?;
     let model = a.model.model()?;
     let cascade = Cascade::new(rhythm, model, launch)?;
+    let flags = format!("--cycles {:?} / --step {:?}", a.cycles, a.step);
     let schedule = cascade.schedule(a.cycles, a.step).map_err(|e| match e {
-        RhythmError::TooManySamples { samples } => UserError(format!(
-            "--cycles / --step asks for {samples} samples; at most 10 000 000 are allowed"
+        e @ RhythmError::TooManySamples { .. } => {
+            UserError(e.to_string().replacen("cycles / step", &flags, 1))
+        }
+        RhythmError::TooManyRows { samples, in_flight } => UserError(format!(
+            "{flags} asks for {samples} samples of up to {in_flight} balls in flight (--balls {}): {:.3e} rows; at most 10 000 000 are allowed (samples × balls in flight)",
+            a.rhythm.balls,
+            samples * in_flight
         )),
         e => e.into(),
     })?;
@@ -81,18 +88,26 @@ pub fn run(a: ScheduleArgs) -> Result<(), UserError> {
 }
 
 /// The schedule with the launch as given, keys in alphabetical order.
-fn write_json(
+/// (Streamed: the rows are written as they are computed.)
+fn write_json<M: FlightModel>(
     w: &mut impl Write,
-    schedule: &Schedule,
+    schedule: &Schedule<M>,
     speed: f64,
     angle: f64,
 ) -> std::io::Result<()> {
-    let mut v = json!(schedule);
-    v["speed_m_s"] = json!(speed);
-    v["angle_deg"] = json!(angle);
-    writeln!(
-        w,
-        "{}",
-        serde_json::to_string_pretty(&v).map_err(std::io::Error::other)?
-    )
+    #[derive(Serialize)]
+    #[serde(bound = "")]
+    struct Doc<'a, M: FlightModel> {
+        angle_deg: f64,
+        #[serde(flatten)]
+        schedule: &'a Schedule<M>,
+        speed_m_s: f64,
+    }
+    let doc = Doc {
+        angle_deg: angle,
+        schedule,
+        speed_m_s: speed,
+    };
+    serde_json::to_writer_pretty(&mut *w, &doc).map_err(std::io::Error::other)?;
+    writeln!(w)
 }

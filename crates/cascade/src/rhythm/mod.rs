@@ -31,22 +31,43 @@ pub enum RhythmError {
     /// A parameter is out of range.
     #[error("{0}")]
     Param(#[from] ParamError),
-    /// A schedule would hold too many samples.
-    #[error("cycles / step asks for {samples} samples; at most 10 000 000 are allowed")]
+    /// A schedule would hold too many sample times.
+    #[error("cycles / step asks for {} samples; at most 10 000 000 are allowed", count_text(*.samples))]
     TooManySamples {
+        /// The samples asked for (may be infinite).
+        samples: f64,
+    },
+    /// A schedule would hold too many rows: samples × balls in flight at once.
+    #[error("cycles / step asks for {} samples of up to {} balls in flight, {} rows; at most 10 000 000 are allowed", count_text(*.samples), count_text(*.in_flight), count_text(*.samples * *.in_flight))]
+    TooManyRows {
         /// The samples asked for.
         samples: f64,
+        /// The most balls in flight at one sample (the flight time over the beat, + 1).
+        in_flight: f64,
     },
     /// The flight model failed.
     #[error(transparent)]
     Flight(#[from] FlightError),
 }
 
-/// The timing of an n-ball pattern: balls, beat and dwell.
+/// A count that may be huge or infinite, in words ("12", "about 3.2e14", "more than 1e300").
+fn count_text(x: f64) -> String {
+    if !x.is_finite() {
+        "more than 1e308".into()
+    } else if x < 1e15 {
+        format!("{}", x.floor())
+    } else {
+        format!("about {x:.1e}")
+    }
+}
+
+/// The timing of an n-ball pattern: balls, beat and dwell (and the period as given, if
+/// it was given: n·beat can differ from it in the last bit).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rhythm {
     balls: u32,
     beat_s: f64,
+    period_s: f64,
     dwell_s: f64,
 }
 
@@ -56,22 +77,46 @@ impl Rhythm {
         Param::Balls.check(balls as f64)?;
         Param::Beat.check(beat_s)?;
         let period = balls as f64 * beat_s;
+        if !period.is_finite() {
+            // the period n·beat must be finite too
+            Param::Beat.check_in(
+                beat_s,
+                Range::new(0.0, false, f64::MAX / balls as f64, true),
+            )?;
+        }
+        Self::with_period(balls, beat_s, period, dwell_s)
+    }
+
+    fn with_period(
+        balls: u32,
+        beat_s: f64,
+        period_s: f64,
+        dwell_s: f64,
+    ) -> Result<Self, RhythmError> {
         Param::Dwell.check_in(
             dwell_s,
-            Range::new(0.0, true, period, false)
+            Range::new(0.0, true, period_s, false)
                 .because("shorter than the period, so that the ball flies"),
         )?;
         Ok(Self {
             balls,
             beat_s,
+            period_s,
             dwell_s,
         })
     }
 
-    /// n balls with one rhythm cycle of `period_s` = n·beat.
+    /// n balls with one rhythm cycle of `period_s` = n·beat; the period is kept as given.
     pub fn from_period(balls: u32, period_s: f64, dwell_s: f64) -> Result<Self, RhythmError> {
+        Param::Balls.check(balls as f64)?;
         Param::Period.check(period_s)?;
-        Self::from_beat(balls, period_s / balls.max(1) as f64, dwell_s)
+        let beat = period_s / balls as f64;
+        if beat == 0.0 {
+            // the beat T/n must not vanish
+            Param::Period.check_in(period_s, Range::above(balls as f64 * f64::MIN_POSITIVE))?;
+        }
+        Param::Beat.check(beat)?;
+        Self::with_period(balls, beat, period_s, dwell_s)
     }
 
     /// Number of balls n.
@@ -84,9 +129,9 @@ impl Rhythm {
         self.beat_s
     }
 
-    /// Period T = n·Δt, s.
+    /// Period T = n·Δt, s (as given to [`from_period`](Self::from_period)).
     pub fn period_s(&self) -> f64 {
-        self.balls as f64 * self.beat_s
+        self.period_s
     }
 
     /// Dwell D, s.
@@ -147,56 +192,105 @@ pub struct BallInFlight {
 
 /// Most sample times of one [`Cascade::schedule`].
 pub const MAX_SAMPLES: u64 = 10_000_000;
+/// Most rows (samples × balls in flight) of one [`Cascade::schedule`], and most balls in
+/// flight at one time in [`Cascade::balls_in_flight`].
+pub const MAX_ROWS: u64 = 10_000_000;
 
 /// One ball in flight at one sample time of a schedule.
+///
+/// (Fields in alphabetical order: the order of the JSON keys.)
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ScheduleRow {
+    /// Ball.
+    pub ball: u32,
+    /// Cycle k.
+    pub cycle: u64,
+    /// Throwing hand.
+    pub hand: u8,
+    /// Slot m.
+    pub slot: u32,
     /// Sample time, s.
     pub t_s: f64,
     /// Throw number j.
     pub throw: u64,
-    /// Cycle k.
-    pub cycle: u64,
-    /// Slot m.
-    pub slot: u32,
-    /// Throwing hand.
-    pub hand: u8,
-    /// Ball.
-    pub ball: u32,
     /// Horizontal position, m.
     pub x_m: f64,
     /// Height above release, m.
     pub y_m: f64,
 }
 
-/// Every ball's position over time: the schedule of a [`Cascade`].
+/// Every ball's position over time: the schedule of a [`Cascade`], its rows computed as
+/// they are read ([`rows`](Self::rows), [`write_csv`](Self::write_csv), or serialized:
+/// the header members, then `rows`, keys in alphabetical order), so that memory does not
+/// grow with them.
+#[derive(Clone, Debug)]
+pub struct Schedule<M: FlightModel> {
+    cascade: Cascade<M>,
+    samples: u64,
+    step_s: f64,
+    /// The header: the members before the rows.
+    pub header: ScheduleHeader,
+}
+
+/// What a schedule holds besides its rows.
+///
+/// (Fields in alphabetical order: the order of the JSON keys.)
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Schedule {
-    /// The flight model's name.
-    pub model: &'static str,
+pub struct ScheduleHeader {
     /// Number of balls.
     pub balls: u32,
     /// Beat, s.
     pub beat_s: f64,
-    /// Period, s.
-    pub period_s: f64,
     /// Dwell, s.
     pub dwell_s: f64,
     /// The reference flight's time, s.
     pub flight_time_s: f64,
+    /// The flight model's name.
+    pub model: &'static str,
+    /// Period, s (as given).
+    pub period_s: f64,
     /// The reference flight's range, m.
     pub range_m: f64,
-    /// The samples, in time order, each ball in throw order.
-    pub rows: Vec<ScheduleRow>,
 }
 
-impl Schedule {
+impl<M: FlightModel> Schedule<M> {
+    /// Number of sample times.
+    pub fn samples(&self) -> u64 {
+        self.samples
+    }
+
+    /// The rows: every ball in flight at each sample time, in time order, each ball in
+    /// throw order (computed as they are read).
+    pub fn rows(&self) -> impl Iterator<Item = Result<ScheduleRow, RhythmError>> + '_ {
+        (0..self.samples).flat_map(move |i| {
+            let t = i as f64 * self.step_s;
+            let balls = match self.cascade.balls_in_flight(t) {
+                Ok(b) => b.into_iter().map(Ok).collect::<Vec<_>>(),
+                Err(e) => vec![Err(e)],
+            };
+            balls.into_iter().map(move |b| {
+                b.map(|b| ScheduleRow {
+                    t_s: t,
+                    throw: b.id.throw,
+                    cycle: b.id.cycle,
+                    slot: b.id.slot,
+                    hand: b.id.hand,
+                    ball: b.id.ball,
+                    x_m: b.x_m,
+                    y_m: b.y_m,
+                })
+            })
+        })
+    }
+
     /// The rows as CSV (`t_s,throw,cycle,slot,hand,ball,x_m,y_m`, shortest round-trip
-    /// numbers).
+    /// numbers), written as they are computed. A model failure ends it with an error of
+    /// kind `Other` carrying the [`RhythmError`].
     pub fn write_csv(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
         writeln!(w, "t_s,throw,cycle,slot,hand,ball,x_m,y_m")?;
         let (mut rt, mut rx, mut ry) = (ryu::Buffer::new(), ryu::Buffer::new(), ryu::Buffer::new());
-        for r in &self.rows {
+        for r in self.rows() {
+            let r = r.map_err(std::io::Error::other)?;
             writeln!(
                 w,
                 "{},{},{},{},{},{},{},{}",
@@ -211,6 +305,38 @@ impl Schedule {
             )?;
         }
         Ok(())
+    }
+}
+
+impl<M: FlightModel> Serialize for Schedule<M> {
+    /// The header's members and `rows` (streamed), keys in alphabetical order.
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let h = &self.header;
+        let mut m = s.serialize_map(Some(8))?;
+        m.serialize_entry("balls", &h.balls)?;
+        m.serialize_entry("beat_s", &h.beat_s)?;
+        m.serialize_entry("dwell_s", &h.dwell_s)?;
+        m.serialize_entry("flight_time_s", &h.flight_time_s)?;
+        m.serialize_entry("model", &h.model)?;
+        m.serialize_entry("period_s", &h.period_s)?;
+        m.serialize_entry("range_m", &h.range_m)?;
+        m.serialize_entry("rows", &Rows(self))?;
+        m.end()
+    }
+}
+
+/// The rows of a schedule as a streamed sequence.
+struct Rows<'a, M: FlightModel>(&'a Schedule<M>);
+
+impl<M: FlightModel> Serialize for Rows<'_, M> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::{Error, SerializeSeq};
+        let mut seq = s.serialize_seq(None)?;
+        for r in self.0.rows() {
+            seq.serialize_element(&r.map_err(S::Error::custom)?)?;
+        }
+        seq.end()
     }
 }
 
@@ -261,7 +387,9 @@ impl<M: FlightModel> Cascade<M> {
     }
 
     /// The position of every ball in flight, sampled every `step_s` > 0 over `cycles`
-    /// (in (0, 1e6]) rhythm cycles from t = 0: at most [`MAX_SAMPLES`] sample times.
+    /// (in (0, 1e6]) rhythm cycles from t = 0: at most [`MAX_SAMPLES`] sample times and
+    /// [`MAX_ROWS`] rows (samples × the most balls in flight at once, counted before
+    /// anything is computed). The rows are computed as they are read.
     ///
     /// ```
     /// use cascade::flight::{Ideal, Launch};
@@ -272,42 +400,48 @@ impl<M: FlightModel> Cascade<M> {
     /// let c = Cascade::new(r, Ideal::new(9.81).unwrap(), Launch::new(9.81 * 0.9 / (2.0 * th.sin()), th).unwrap()).unwrap();
     /// let s = c.schedule(2.0, 0.1).unwrap();
     /// // once all are thrown, 3 balls are aloft: at t = 1.0 s and 1.1 s, throws 1, 2, 3
-    /// assert_eq!(s.rows.iter().filter(|r| r.t_s > 0.95 && r.t_s < 1.15).count(), 6);
+    /// let rows = s.rows().collect::<Result<Vec<_>, _>>().unwrap();
+    /// assert_eq!(rows.iter().filter(|r| r.t_s > 0.95 && r.t_s < 1.15).count(), 6);
     /// ```
-    pub fn schedule(&self, cycles: f64, step_s: f64) -> Result<Schedule, RhythmError> {
+    pub fn schedule(&self, cycles: f64, step_s: f64) -> Result<Schedule<M>, RhythmError>
+    where
+        M: Clone,
+    {
         let cycles = Param::Cycles.check(cycles)?;
         let step = Param::SampleStep.check(step_s)?;
         let t_end = cycles * self.rhythm.period_s();
+        // NaN-safe: anything not below the limit (inf, NaN) is refused before the cast
         let samples = (t_end / step).floor() + 1.0;
-        if samples > MAX_SAMPLES as f64 {
+        if !(samples <= MAX_SAMPLES as f64) {
             return Err(RhythmError::TooManySamples { samples });
         }
-        let mut rows = Vec::new();
-        for i in 0..samples as u64 {
-            let t = i as f64 * step;
-            for b in self.balls_in_flight(t)? {
-                rows.push(ScheduleRow {
-                    t_s: t,
-                    throw: b.id.throw,
-                    cycle: b.id.cycle,
-                    slot: b.id.slot,
-                    hand: b.id.hand,
-                    ball: b.id.ball,
-                    x_m: b.x_m,
-                    y_m: b.y_m,
-                });
-            }
+        let in_flight = self.most_in_flight(t_end);
+        if !(samples * in_flight <= MAX_ROWS as f64) {
+            return Err(RhythmError::TooManyRows { samples, in_flight });
         }
         Ok(Schedule {
-            model: self.model.name(),
-            balls: self.rhythm.balls,
-            beat_s: self.rhythm.beat_s,
-            period_s: self.rhythm.period_s(),
-            dwell_s: self.rhythm.dwell_s,
-            flight_time_s: self.flight.flight_time_s,
-            range_m: self.flight.range_m,
-            rows,
+            cascade: self.clone(),
+            samples: samples as u64,
+            step_s: step,
+            header: ScheduleHeader {
+                model: self.model.name(),
+                balls: self.rhythm.balls,
+                beat_s: self.rhythm.beat_s,
+                period_s: self.rhythm.period_s(),
+                dwell_s: self.rhythm.dwell_s,
+                flight_time_s: self.flight.flight_time_s,
+                range_m: self.flight.range_m,
+            },
         })
+    }
+
+    /// The most throws in flight at one time up to `t_end`: those released in the last
+    /// flight time, floor(T_f/Δt) + 1, and no more than were released by then.
+    fn most_in_flight(&self, t_end: f64) -> f64 {
+        let beat = self.rhythm.beat_s;
+        let aloft = (self.flight.flight_time_s / beat).floor() + 1.0;
+        let released = (t_end / beat).floor() + 1.0;
+        aloft.min(released)
     }
 
     /// Every ball in flight at time t ≥ 0 (s), in throw order.
@@ -315,8 +449,16 @@ impl<M: FlightModel> Cascade<M> {
         Param::ShiftedTime.check(t_s)?;
         let beat = self.rhythm.beat_s;
         let tf = self.flight.flight_time_s;
-        let last = (t_s / beat).floor() as u64;
-        let first = ((t_s - tf) / beat).ceil().max(0.0) as u64;
+        let (last, first) = ((t_s / beat).floor(), ((t_s - tf) / beat).ceil().max(0.0));
+        // checked before the casts: the count (inf or NaN too) and the indices
+        let count = last - first + 1.0;
+        if !(count <= MAX_ROWS as f64 && last < 2f64.powi(63)) {
+            return Err(RhythmError::TooManyRows {
+                samples: 1.0,
+                in_flight: count,
+            });
+        }
+        let (last, first) = (last as u64, first as u64);
         let mut out = Vec::new();
         for j in first..=last {
             let tau = t_s - self.rhythm.release_time_s(j);
