@@ -540,7 +540,18 @@ pub fn merge(a: MergeArgs) -> Result<(), UserError> {
         let name = p.display().to_string();
         let file =
             std::fs::File::open(p).map_err(|e| UserError(format!("cannot read {name}: {e}")))?;
-        // at most the library's limit is read, whatever the file holds
+        // a file known to be too long is refused unread; at most the library's limit is
+        // read of any other (a pipe, a device)
+        if file
+            .metadata()
+            .is_ok_and(|m| m.len() > noise::MAX_SHARD_BYTES)
+        {
+            return Err(noise::MergeError::TooLarge {
+                file: name,
+                limit: noise::MAX_SHARD_BYTES,
+            }
+            .into());
+        }
         let shard = Shard::from_reader(file, &name)?;
         shards.push((name, shard));
     }

@@ -117,7 +117,8 @@ mod trial;
 
 pub use report::{Level, Run, Sweep, SweepPoint, SweepSeries};
 pub use shard::{
-    merge, merge_named, MergeError, Parameters, Shard, Slice, ThrowBounds, FORMAT, VERSION,
+    merge, merge_named, MergeError, Parameters, Shard, Slice, ThrowBounds, FORMAT, MAX_SHARD_BYTES,
+    VERSION,
 };
 pub use stats::{normal_cdf, Causes, ErrorSummary, Histogram, Totals, BINS, QUANTUM};
 pub use trial::TrialOutcome;
