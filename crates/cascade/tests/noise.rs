@@ -813,3 +813,210 @@ fn any_flight_model_runs_the_monte_carlo() {
     assert_eq!(mine.parameters.model["model"], "own");
     assert_eq!(theirs.parameters.model["model"], "ideal");
 }
+
+/// The properties every merged run has, derived independently from its printed numbers:
+/// causes add up to the failures, at most every trial fails, the survival curve starts at
+/// 1 (or 0 without trials), never rises and stays in [0, 1], the mean and median lie in
+/// [0, N], and every histogram counts no more values than N per trial.
+fn assert_run_is_consistent(run: &noise::Run) {
+    let c = &run.failures_by_cause;
+    assert_eq!(
+        c.reach as u128 + c.hand_busy as u128 + c.collision as u128,
+        run.failed_trials as u128
+    );
+    assert!(run.failed_trials <= run.trials);
+    let s = &run.survival;
+    assert_eq!(s.len() as u64, run.throws + 1);
+    assert!(s[0] == 1.0 || (run.trials == 0 && s[0] == 0.0));
+    assert!(s.windows(2).all(|w| w[1] <= w[0]), "survival rises");
+    assert!(s.iter().all(|x| (0.0..=1.0).contains(x)));
+    if let Some(m) = run.mean_throws_to_failure {
+        assert!(m >= 0.0 && m <= run.throws as f64 * (1.0 + 1e-12), "{m}");
+    }
+    if let Some(m) = run.median_throws_to_failure {
+        assert!(m <= run.throws);
+    }
+    for h in [&run.timing_error_s, &run.landing_error_m] {
+        let n: u128 = h.counts.iter().map(|&c| c as u128).sum::<u128>()
+            + h.above as u128
+            + h.below as u128;
+        assert_eq!(n, h.count as u128);
+        assert!(n <= run.trials as u128 * run.throws as u128);
+        for x in [h.mean, h.rms, h.sd].into_iter().flatten() {
+            assert!(x.is_finite(), "{x}");
+        }
+        assert!(h.sd.is_none_or(|x| x >= 0.0));
+    }
+    assert!(run.totals().consistent());
+}
+
+/// Three valid shards of a small run: 0/2, 1/2 and the whole run, 0/1.
+fn two_shards() -> Vec<Shard> {
+    let j = juggle("3", 0.25, 0.65, ideal());
+    let mc = MonteCarlo::builder()
+        .noise(sigmas(0.03, 0.0, 0.0))
+        .criteria(ball(0.02))
+        .trials(41)
+        .throws(30)
+        .seed(9)
+        .build(&j)
+        .unwrap();
+    let mut s: Vec<Shard> = (0..2).map(|i| mc.run_shard(i, 2, None).unwrap()).collect();
+    s.push(mc.run_shard(0, 1, None).unwrap());
+    s
+}
+
+/// Every JSON pointer in `v` (objects' members and arrays' elements, at every depth).
+fn pointers(v: &Value, at: String, out: &mut Vec<String>) {
+    match v {
+        Value::Object(m) => {
+            for (k, x) in m {
+                let p = format!("{at}/{}", k.replace('~', "~0").replace('/', "~1"));
+                pointers(x, p.clone(), out);
+                out.push(p);
+            }
+        }
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                let p = format!("{at}/{i}");
+                pointers(x, p.clone(), out);
+                out.push(p);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// One edit of a shard document: member `pick` (of all), set to a value of kind `kind`
+/// made from `n`, or removed; kind 9 cuts the text at `n` instead.
+fn mutate(text: &str, pick: usize, kind: u8, n: u64) -> String {
+    let mut v: Value = serde_json::from_str(text).unwrap();
+    let mut all = Vec::new();
+    pointers(&v, String::new(), &mut all);
+    let ptr = &all[pick % all.len()];
+    let new: Option<Value> = match kind {
+        0 => Some(n.into()),
+        1 => Some(u64::MAX.into()),
+        2 => Some((-(n as i64 % 1000)).into()),
+        3 => Some(n.to_string().into()),
+        4 => Some(Value::Null),
+        5 => Some((n as f64 * 1e300).into()),
+        6 => Some(format!("-{n}").into()),
+        7 => Some(vec![n; (n % 90) as usize].into()),
+        9 => {
+            let cut = (n as usize) % (text.len() + 1);
+            return text[..cut].to_string();
+        }
+        _ => None,
+    };
+    match new {
+        Some(x) => *v.pointer_mut(ptr).unwrap() = x,
+        None => {
+            let (parent, key) = ptr.rsplit_once('/').unwrap();
+            match v.pointer_mut(parent).unwrap() {
+                Value::Object(m) => {
+                    m.remove(&key.replace("~1", "/").replace("~0", "~"));
+                }
+                Value::Array(a) => {
+                    a.remove(key.parse::<usize>().unwrap());
+                }
+                _ => unreachable!(),
+            }
+        }
+    }
+    v.to_string()
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(400))]
+
+    /// A valid shard document with one or two members changed (any number, a huge one,
+    /// a negative one, a string, null, a float, an array, removed) or cut short: reading
+    /// it never panics; any shard read, merged with the other valid one, gives either a
+    /// typed error or a run whose numbers are consistent ([`assert_run_is_consistent`]).
+    #[test]
+    fn mutated_shards_merge_consistently_or_not_at_all(
+        which in 0usize..3,
+        edits in proptest::collection::vec((0usize..10_000, 0u8..10, proptest::prelude::any::<u64>()), 1..3),
+    ) {
+        let shards = two_shards();
+        let mut text = shards[which].to_json();
+        for (pick, kind, n) in edits {
+            if serde_json::from_str::<Value>(&text).is_err() {
+                break;
+            }
+            text = mutate(&text, pick, kind, n);
+        }
+        let Ok(s) = Shard::from_json(&text, "m") else {
+            return Ok(());
+        };
+        // what was read is written and read back
+        let back = Shard::from_json(&s.to_json(), "back").unwrap();
+        proptest::prop_assert_eq!(back.slice(), s.slice());
+        // with the other half (or alone: the whole run)
+        let mut set = shards[..2].to_vec();
+        set[which.min(1)] = s.clone();
+        for set in [set, vec![s]] {
+            match noise::merge(&set) {
+                Ok(run) => assert_run_is_consistent(&run),
+                Err(e) => {
+                    proptest::prop_assert!(!e.to_string().is_empty());
+                }
+            }
+        }
+    }
+}
+
+/// The unedited shards pass the same checks (so the property above is not empty), and
+/// counts that would wrap when added are refused with their own error.
+#[test]
+fn valid_shards_pass_and_wrapping_sums_are_refused() {
+    let s = two_shards();
+    let run = noise::merge(&s[..2]).unwrap();
+    assert_run_is_consistent(&run);
+    assert_eq!(run.trials, 41);
+    assert_eq!(noise::merge(&s[2..]).unwrap(), run);
+    let s = &s[..2];
+    // a run of u64::MAX trials cut in 2, each half with 2^63 trials that all fail at
+    // throw 0 is self-consistent, but the histogram counts of the halves overflow
+    let wrap = |trials: u64, v: &mut Value| {
+        let sl = &mut v["shard"];
+        let half = u64::MAX / 2;
+        let (start, end) = if sl["index"] == 0 {
+            (0, half)
+        } else {
+            (half, u64::MAX)
+        };
+        sl["trials_start"] = start.into();
+        sl["trials_end"] = end.into();
+        v["parameters"]["trials"] = trials.into();
+        let n = end - start;
+        let t = &mut v["totals"];
+        t["trials"] = n.into();
+        t["by_cause"] = vec![n, 0, 0].into();
+        let mut f = vec![0u64; 30];
+        f[0] = n;
+        t["failures_at"] = f.into();
+        t["throws_completed"] = "0".into();
+        let mut c = vec![0u64; noise::BINS + 2];
+        c[1] = u64::MAX - 1;
+        t["timing"]["counts"] = c.into();
+        t["timing"]["sum_q"] = "0".into();
+        t["timing"]["sum_sq_q"] = "0".into();
+    };
+    let edited: Vec<Shard> = s
+        .iter()
+        .map(|x| {
+            let mut v: Value = serde_json::from_str(&x.to_json()).unwrap();
+            wrap(u64::MAX, &mut v);
+            Shard::from_json(&v.to_string(), "w").unwrap()
+        })
+        .collect();
+    // (the first-order bounds and other parameters are unchanged: one run)
+    let e = noise::merge(&edited).unwrap_err();
+    assert_eq!(e, MergeError::Overflow { file: "shard 1/2".into() });
+    assert_eq!(
+        e.to_string(),
+        "shard 1/2: its counts added to the others' overflow"
+    );
+}
