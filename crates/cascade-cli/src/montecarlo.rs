@@ -290,11 +290,11 @@ fn noise_error(e: NoiseError, values: usize) -> UserError {
                 trials as u128 * throws as u128 * points as u128
             ))
         }
-        NoiseError::ShardSpec { spec } => UserError(format!(
-            "--shard must be I/N with whole numbers 0 <= I < N, got {spec:?}"
-        )),
+        NoiseError::ShardSpec { spec } => {
+            UserError(format!("--shard must be I/N with 0 <= I < N, got {spec:?}"))
+        }
         NoiseError::NoSuchShard { index, count } => UserError(format!(
-            "--shard must be I/N with whole numbers 0 <= I < N, got {index}/{count}"
+            "--shard must be I/N with 0 <= I < N, got {index}/{count}"
         )),
         e => flags::named(e, VALUES),
     }

@@ -364,11 +364,11 @@ fn item9_montecarlo_work_is_bounded() {
         ),
         (
             &["--shard", "-1/2"],
-            "--shard must be I/N with whole numbers 0 <= I < N, got \"-1/2\"",
+            "--shard must be I/N with 0 <= I < N, got \"-1/2\"",
         ),
         (
             &["--shard", "2/2"],
-            "--shard must be I/N with whole numbers 0 <= I < N, got 2/2",
+            "--shard must be I/N with 0 <= I < N, got 2/2",
         ),
         (&["--shard", "1/0"], "--shard must be I/N"),
         (&["--values", "0.1"], "--sweep"),

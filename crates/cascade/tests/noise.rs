@@ -837,9 +837,8 @@ fn assert_run_is_consistent(run: &noise::Run) {
         assert!(m <= run.throws);
     }
     for h in [&run.timing_error_s, &run.landing_error_m] {
-        let n: u128 = h.counts.iter().map(|&c| c as u128).sum::<u128>()
-            + h.above as u128
-            + h.below as u128;
+        let n: u128 =
+            h.counts.iter().map(|&c| c as u128).sum::<u128>() + h.above as u128 + h.below as u128;
         assert_eq!(n, h.count as u128);
         assert!(n <= run.trials as u128 * run.throws as u128);
         for x in [h.mean, h.rms, h.sd].into_iter().flatten() {
@@ -1014,7 +1013,12 @@ fn valid_shards_pass_and_wrapping_sums_are_refused() {
         .collect();
     // (the first-order bounds and other parameters are unchanged: one run)
     let e = noise::merge(&edited).unwrap_err();
-    assert_eq!(e, MergeError::Overflow { file: "shard 1/2".into() });
+    assert_eq!(
+        e,
+        MergeError::Overflow {
+            file: "shard 1/2".into()
+        }
+    );
     assert_eq!(
         e.to_string(),
         "shard 1/2: its counts added to the others' overflow"

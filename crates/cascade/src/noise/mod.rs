@@ -169,7 +169,7 @@ pub enum NoiseError {
         count: u64,
     },
     /// `I/N` is not two whole numbers separated by a slash.
-    #[error("a shard must be I/N with whole numbers 0 <= I < N, got {spec:?}")]
+    #[error("a shard must be I/N with 0 <= I < N, got {spec:?}")]
     ShardSpec {
         /// What was given (at most 40 characters of it).
         spec: String,
