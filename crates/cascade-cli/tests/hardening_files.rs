@@ -497,7 +497,8 @@ fn item11_merge_checks_every_count() {
         std::fs::write(&f, v.to_string()).unwrap();
         cascade(&["merge", p(&files[0]), p(&f)])
     };
-    let cases: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "index.json",
             Box::new(|v| v["shard"]["index"] = 7.into()),

@@ -410,13 +410,14 @@ impl<M: FlightModel> Cascade<M> {
         let cycles = Param::Cycles.check(cycles)?;
         let step = Param::SampleStep.check(step_s)?;
         let t_end = cycles * self.rhythm.period_s();
-        // NaN-safe: anything not below the limit (inf, NaN) is refused before the cast
+        // anything not below the limit (inf, NaN) is refused before the cast
         let samples = (t_end / step).floor() + 1.0;
-        if !(samples <= MAX_SAMPLES as f64) {
+        if samples.is_nan() || samples > MAX_SAMPLES as f64 {
             return Err(RhythmError::TooManySamples { samples });
         }
         let in_flight = self.most_in_flight(t_end);
-        if !(samples * in_flight <= MAX_ROWS as f64) {
+        let rows = samples * in_flight;
+        if rows.is_nan() || rows > MAX_ROWS as f64 {
             return Err(RhythmError::TooManyRows { samples, in_flight });
         }
         Ok(Schedule {
@@ -452,7 +453,7 @@ impl<M: FlightModel> Cascade<M> {
         let (last, first) = ((t_s / beat).floor(), ((t_s - tf) / beat).ceil().max(0.0));
         // checked before the casts: the count (inf or NaN too) and the indices
         let count = last - first + 1.0;
-        if !(count <= MAX_ROWS as f64 && last < 2f64.powi(63)) {
+        if count.is_nan() || count > MAX_ROWS as f64 || last >= 2f64.powi(63) {
             return Err(RhythmError::TooManyRows {
                 samples: 1.0,
                 in_flight: count,
