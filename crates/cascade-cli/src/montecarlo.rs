@@ -159,11 +159,12 @@ pub struct MonteCarloArgs {
     #[arg(long)]
     pub quiet: bool,
 
-    /// Run only slice I of N of the trials and print the shard document (for `cascade merge`).
+    /// Run only slice I of N of the trials and print the shard document (for `cascade
+    /// merge`; it is JSON with or without --json).
     #[arg(
         long,
         value_name = "I/N",
-        conflicts_with_all = ["sweep", "json", "plot"],
+        conflicts_with_all = ["sweep", "plot"],
         allow_hyphen_values = true
     )]
     pub shard: Option<String>,

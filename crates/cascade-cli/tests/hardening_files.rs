@@ -374,7 +374,6 @@ fn item9_montecarlo_work_is_bounded() {
         (&["--values", "0.1"], "--sweep"),
         (&["--nu", "3"], "--nu"),
         (&["--shard", "0/2", "--plot", "x.svg"], "--plot"),
-        (&["--shard", "0/2", "--json"], "--json"),
     ];
     for (args, msg) in cases {
         let out = mc(args);
