@@ -4,7 +4,7 @@ use crate::flags::named;
 use crate::outln;
 use crate::UserError;
 use cascade::integrate::{Direction, Settings};
-use cascade::lagrange::expr::{parse_condition, ExprError};
+use cascade::lagrange::expr::{parse_condition, window, ExprError};
 use cascade::lagrange::{
     accelerations, simulate, ExprSystem, PointBall, RunSettings, MAX_COORDINATES,
 };
@@ -112,16 +112,38 @@ const TOLERANCE_FLAG: &[(Param, &str)] = &[
     (Param::AbsoluteTolerance, "--tolerance"),
 ];
 
+/// How much of a source an error message shows around the column, in characters.
+const SOURCE_WINDOW: usize = 60;
+
+/// An expression error: the message, then at most [`SOURCE_WINDOW`] characters of the
+/// source around the column ("…" where cut) with a caret under the column.
 fn expr_error(flag: &str, src: &str, e: ExprError) -> UserError {
     let col = match &e {
         ExprError::Parse { column, .. }
         | ExprError::UnknownName { column, .. }
         | ExprError::Eval { column, .. } => *column,
     };
-    UserError(format!(
-        "{flag}: {e}\n  {src}\n  {}^",
-        " ".repeat(col.saturating_sub(1))
-    ))
+    let chars: Vec<char> = src.chars().collect();
+    let at = col.saturating_sub(1).min(chars.len());
+    let start = at.saturating_sub(SOURCE_WINDOW / 2);
+    let end = (start + SOURCE_WINDOW).min(chars.len());
+    let mut line = String::new();
+    let mut caret = at - start;
+    if start > 0 {
+        line.push('…');
+        caret += 1;
+    }
+    // control characters would break the caret's alignment
+    line.extend(chars[start..end].iter().map(|&c| if c.is_control() { ' ' } else { c }));
+    if end < chars.len() {
+        line.push('…');
+    }
+    UserError(format!("{flag}: {e}\n  {line}\n  {}^", " ".repeat(caret)))
+}
+
+/// A user's value in a message: at most 40 characters of it.
+fn short(s: &str) -> String {
+    window(s, 40)
 }
 
 fn is_name(s: &str) -> bool {
@@ -135,19 +157,33 @@ fn pairs(flag: &str, s: &str) -> Result<Vec<(String, f64)>, UserError> {
     for item in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
         let (n, v) = item
             .split_once('=')
-            .ok_or_else(|| UserError(format!("{flag}: expected name=value, got '{item}'")))?;
+            .ok_or_else(|| {
+                UserError(format!("{flag}: expected name=value, got '{}'", short(item)))
+            })?;
         let (n, v) = (n.trim(), v.trim());
         if !is_name(n) {
-            return Err(UserError(format!("{flag}: '{n}' is not a valid name")));
+            return Err(UserError(format!(
+                "{flag}: '{}' is not a valid name",
+                short(n)
+            )));
         }
         let x: f64 = v
             .parse()
-            .map_err(|_| UserError(format!("{flag}: {n} must be a number, got '{v}'")))?;
+            .map_err(|_| {
+            UserError(format!(
+                "{flag}: {} must be a number, got '{}'",
+                short(n),
+                short(v)
+            ))
+        })?;
         if !x.is_finite() {
-            return Err(UserError(format!("{flag} {n} must be finite, got {x}")));
+            return Err(UserError(format!(
+                "{flag}: {} must be finite, got {x}",
+                short(n)
+            )));
         }
         if out.iter().any(|(m, _)| m == n) {
-            return Err(UserError(format!("{flag}: {n} is given twice")));
+            return Err(UserError(format!("{flag}: {} is given twice", short(n))));
         }
         out.push((n.to_string(), x));
     }
@@ -215,11 +251,12 @@ pub fn run(a: LagrangeArgs) -> Result<(), UserError> {
     for (i, c) in coords.iter().enumerate() {
         if !is_name(c) || c == "t" || c.ends_with("_dot") {
             return Err(UserError(format!(
-                "--coords: '{c}' is not a valid coordinate name"
+                "--coords: '{}' is not a valid coordinate name",
+                short(c)
             )));
         }
         if coords[..i].contains(c) {
-            return Err(UserError(format!("--coords: {c} is given twice")));
+            return Err(UserError(format!("--coords: {} is given twice", short(c))));
         }
     }
     let params = pairs("--param", a.param.as_deref().unwrap_or(""))?;
@@ -227,7 +264,8 @@ pub fn run(a: LagrangeArgs) -> Result<(), UserError> {
     for (p, _) in &params {
         if reserved.contains(p) {
             return Err(UserError(format!(
-                "--param: {p} is already a coordinate, velocity or t"
+                "--param: {} is already a coordinate, velocity or t",
+                short(p)
             )));
         }
     }
@@ -253,9 +291,15 @@ pub fn run(a: LagrangeArgs) -> Result<(), UserError> {
         } else if let Some(i) = coords.iter().position(|c| format!("{c}_dot") == name) {
             qd0[i] = v;
         } else {
+            let allowed = &reserved[..2 * n];
+            let mut shown: Vec<String> = allowed.iter().take(8).map(|a| short(a)).collect();
+            if allowed.len() > 8 {
+                shown.push(format!("and {} more", allowed.len() - 8));
+            }
             return Err(UserError(format!(
-                "--initial: {name} is neither a coordinate nor a velocity (allowed: {})",
-                reserved[..2 * n].join(", ")
+                "--initial: {} is neither a coordinate nor a velocity (allowed: {})",
+                short(&name),
+                shown.join(", ")
             )));
         }
     }

@@ -381,7 +381,8 @@ fn chain_of_twenty_links_conserves_energy() {
     )
     .unwrap();
     assert_eq!(tr.last.t, 10.0);
-    assert_eq!(tr.samples.len(), 40);
+    // t = 0, 0.25, …, 9.75 and the final state at 10
+    assert_eq!(tr.samples.len(), 41);
     let mut worst: f64 = 0.0;
     for s in tr.samples.iter().chain([&tr.last]) {
         assert_eq!((s.q.len(), s.qd.len()), (20, 20));

@@ -17,7 +17,15 @@
 //! velocities `<name>_dot`, the time `t` and the named parameters. `-x^2` is `-(x^2)`.
 //! A parse error names the column (1-based) where it happened; evaluation fails with a
 //! message for division by zero, the square root or logarithm of a non-positive number,
-//! and a non-integer power of a negative base.
+//! a non-integer power of a negative base, and any operation whose value is not finite
+//! (`exp(1000)`); a number literal must be finite (`1e999` is refused).
+//!
+//! Bounds: a source holds at most [`MAX_SOURCE_CHARS`] characters and nests at most
+//! [`MAX_DEPTH`] levels, counting each parenthesis, function call, sign and power, and
+//! each further term of a sum or product (a + b + c is (a + b) + c, two levels). Every
+//! pass over a tree (parsing, evaluation, printing, sharing, dropping) recurses once per
+//! level, so the bound keeps them all within the default 8 MB main-thread stack, also
+//! in debug builds.
 //!
 //! ```
 //! use cascade::lagrange::expr::parse;
@@ -32,6 +40,32 @@
 use num_dual::DualNum;
 use std::fmt;
 use thiserror::Error;
+
+/// The longest source [`parse`] and [`parse_condition`] take, in characters: 64 Ki,
+/// eight times the twenty-link pendulum chain's Lagrangian (7.8 k) written out in full.
+pub const MAX_SOURCE_CHARS: usize = 65_536;
+
+/// The deepest nesting [`parse`] and [`parse_condition`] take: levels of parentheses,
+/// function calls, signs and powers, and the terms of a sum or product chain (a sum of
+/// k terms is k - 1 levels). A real Lagrangian nests a few tens of levels, and a flat
+/// sum over every coordinate and velocity of the largest system (256 coordinates) fits.
+pub const MAX_DEPTH: usize = 1000;
+
+/// Integer powers x^n with |n| up to this use num-dual's `powi` (whose third derivative
+/// n(n-1)(n-2) must fit in an i32); larger whole exponents use `powf`, exact for a
+/// negative base too since the exponent is an integer.
+const POWI_MAX: f64 = 1024.0;
+
+/// At most `max` characters of `s`, with "…" when cut (for messages that echo input).
+pub fn window(s: &str, max: usize) -> String {
+    if s.chars().count() <= max {
+        s.to_string()
+    } else {
+        let mut w: String = s.chars().take(max).collect();
+        w.push('…');
+        w
+    }
+}
 
 /// A parse or evaluation error, with the column (1-based) it concerns.
 #[derive(Clone, Debug, Error, PartialEq)]
@@ -163,6 +197,15 @@ enum Tok {
 }
 
 fn tokenize(src: &str) -> Result<Vec<(Tok, usize)>, ExprError> {
+    let len = src.chars().count();
+    if len > MAX_SOURCE_CHARS {
+        return Err(ExprError::Parse {
+            message: format!(
+                "expression of {len} characters is longer than the limit of {MAX_SOURCE_CHARS}"
+            ),
+            column: MAX_SOURCE_CHARS + 1,
+        });
+    }
     let chars: Vec<char> = src.chars().collect();
     let mut out = Vec::new();
     let mut i = 0;
@@ -192,9 +235,19 @@ fn tokenize(src: &str) -> Result<Vec<(Tok, usize)>, ExprError> {
             }
             let text: String = chars[start..i].iter().collect();
             let v = text.parse::<f64>().map_err(|_| ExprError::Parse {
-                message: format!("malformed number '{text}'"),
+                message: format!("malformed number '{}'", window(&text, 24)),
                 column: col,
             })?;
+            if !v.is_finite() {
+                return Err(ExprError::Parse {
+                    message: format!(
+                        "number '{}' is not finite in f64 (magnitudes up to {:e})",
+                        window(&text, 24),
+                        f64::MAX
+                    ),
+                    column: col,
+                });
+            }
             out.push((Tok::Num(v), col));
         } else if c.is_alphabetic() || c == '_' {
             let start = i;
@@ -236,6 +289,31 @@ struct Parser<'a> {
     pos: usize,
     end_col: usize,
     names: &'a [String],
+    /// Levels open around the current token (parentheses, calls, signs, exponents):
+    /// bounded before each recursive descent, so that the parser's own recursion is.
+    open: usize,
+}
+
+/// A parsed subtree and its depth in levels (a number or a name is one level).
+type Sub = (Expr, usize);
+
+fn too_deep<T>(column: usize) -> Result<T, ExprError> {
+    Err(ExprError::Parse {
+        message: format!(
+            "expression nests deeper than the limit of {MAX_DEPTH} levels (each parenthesis, \
+             function, sign, power and further term of a sum or product is one)"
+        ),
+        column,
+    })
+}
+
+/// The depth of an operation over subtrees of depth `d`, checked against the limit.
+fn level(d: usize, column: usize) -> Result<usize, ExprError> {
+    if d + 1 > MAX_DEPTH {
+        too_deep(column)
+    } else {
+        Ok(d + 1)
+    }
 }
 
 impl Parser<'_> {
@@ -257,61 +335,105 @@ impl Parser<'_> {
         })
     }
 
-    fn expr(&mut self) -> Result<Expr, ExprError> {
-        let mut lhs = self.term()?;
+    /// Opens one level at `column` (before descending into it).
+    fn enter(&mut self, column: usize) -> Result<(), ExprError> {
+        if self.open + 1 >= MAX_DEPTH {
+            return too_deep(column);
+        }
+        self.open += 1;
+        Ok(())
+    }
+
+    fn leave(&mut self) {
+        self.open -= 1;
+    }
+
+    fn expr(&mut self) -> Result<Sub, ExprError> {
+        let (mut lhs, mut d) = self.term()?;
         while let Some(Tok::Op(c @ ('+' | '-'))) = self.peek().cloned() {
             let col = self.col();
             self.pos += 1;
-            let rhs = self.term()?;
+            let (rhs, dr) = self.term()?;
+            d = level(d.max(dr), col)?;
             let op = if c == '+' { BinOp::Add } else { BinOp::Sub };
             lhs = Expr::Bin(op, Box::new(lhs), Box::new(rhs), col);
         }
-        Ok(lhs)
+        Ok((lhs, d))
     }
 
-    fn term(&mut self) -> Result<Expr, ExprError> {
-        let mut lhs = self.unary()?;
+    fn term(&mut self) -> Result<Sub, ExprError> {
+        let (mut lhs, mut d) = self.unary()?;
         while let Some(Tok::Op(c @ ('*' | '/'))) = self.peek().cloned() {
             let col = self.col();
             self.pos += 1;
-            let rhs = self.unary()?;
+            let (rhs, dr) = self.unary()?;
+            d = level(d.max(dr), col)?;
             let op = if c == '*' { BinOp::Mul } else { BinOp::Div };
             lhs = Expr::Bin(op, Box::new(lhs), Box::new(rhs), col);
         }
-        Ok(lhs)
+        Ok((lhs, d))
     }
 
-    fn unary(&mut self) -> Result<Expr, ExprError> {
-        match self.peek() {
-            Some(Tok::Op('-')) => {
-                self.pos += 1;
-                Ok(Expr::Neg(Box::new(self.unary()?)))
+    /// Signs: a chain of them is parsed in a loop, then nested from the inside out.
+    fn unary(&mut self) -> Result<Sub, ExprError> {
+        let mut negs = Vec::new();
+        loop {
+            match self.peek() {
+                Some(Tok::Op('-')) => {
+                    let col = self.col();
+                    self.enter(col)?;
+                    negs.push(col);
+                }
+                Some(Tok::Op('+')) => {
+                    let col = self.col();
+                    self.enter(col)?;
+                    negs.push(0);
+                }
+                _ => break,
             }
-            Some(Tok::Op('+')) => {
-                self.pos += 1;
-                self.unary()
-            }
-            _ => self.power(),
+            self.pos += 1;
         }
+        let (mut e, mut d) = self.power()?;
+        while let Some(col) = negs.pop() {
+            self.leave();
+            if col != 0 {
+                d = level(d, col)?;
+                e = Expr::Neg(Box::new(e));
+            }
+        }
+        Ok((e, d))
     }
 
-    fn power(&mut self) -> Result<Expr, ExprError> {
-        let base = self.atom()?;
+    fn power(&mut self) -> Result<Sub, ExprError> {
+        let (base, db) = self.atom()?;
         if let Some(Tok::Op('^')) = self.peek() {
             let col = self.col();
+            self.enter(col)?;
             self.pos += 1;
-            let exp = self.unary()?;
-            return Ok(Expr::Bin(BinOp::Pow, Box::new(base), Box::new(exp), col));
+            let (exp, de) = self.unary()?;
+            self.leave();
+            let d = level(db.max(de), col)?;
+            return Ok((Expr::Bin(BinOp::Pow, Box::new(base), Box::new(exp), col), d));
         }
-        Ok(base)
+        Ok((base, db))
     }
 
-    fn atom(&mut self) -> Result<Expr, ExprError> {
+    /// A parenthesised expression after its '(' (at `open_col`): the inner expression
+    /// and its depth.
+    fn group(&mut self, open_col: usize) -> Result<Sub, ExprError> {
+        self.enter(open_col)?;
+        self.pos += 1;
+        let inner = self.expr()?;
+        self.leave();
+        Ok(inner)
+    }
+
+    fn atom(&mut self) -> Result<Sub, ExprError> {
         let col = self.col();
         match self.peek().cloned() {
             Some(Tok::Num(v)) => {
                 self.pos += 1;
-                Ok(Expr::Num(v))
+                Ok((Expr::Num(v), 1))
             }
             Some(Tok::Name(n)) => {
                 self.pos += 1;
@@ -323,36 +445,35 @@ impl Parser<'_> {
                     else {
                         return Err(ExprError::Parse {
                             message: format!(
-                                "unknown function '{n}' (functions: sqrt, sin, cos, tan, exp, ln, abs)"
+                                "unknown function '{}' (functions: sqrt, sin, cos, tan, exp, ln, abs)",
+                                window(&n, 24)
                             ),
                             column: col,
                         });
                     };
-                    self.pos += 1;
-                    let arg = self.expr()?;
+                    let (arg, d) = self.group(col)?;
                     if self.peek() != Some(&Tok::RParen) {
                         return self.err(format!("expected ')' to close {n}("));
                     }
                     self.pos += 1;
-                    return Ok(Expr::Call(f, Box::new(arg), col));
+                    return Ok((Expr::Call(f, Box::new(arg), col), level(d, col)?));
                 }
                 match self.names.iter().position(|k| *k == n) {
-                    Some(i) => Ok(Expr::Var(i, n)),
+                    Some(i) => Ok((Expr::Var(i, n), 1)),
                     None => Err(ExprError::UnknownName {
-                        name: n,
+                        name: window(&n, 24),
                         column: col,
-                        known: self.names.join(", "),
+                        known: known_names(self.names),
                     }),
                 }
             }
             Some(Tok::LParen) => {
-                self.pos += 1;
-                let e = self.expr()?;
+                let (e, d) = self.group(col)?;
                 if self.peek() != Some(&Tok::RParen) {
                     return self.err("expected ')': unbalanced parenthesis");
                 }
                 self.pos += 1;
-                Ok(e)
+                Ok((e, level(d, col)?))
             }
             Some(Tok::RParen) => self.err("unexpected ')': unbalanced parenthesis"),
             Some(Tok::Op(c)) => self.err(format!("unexpected operator '{c}'")),
@@ -373,7 +494,7 @@ impl Parser<'_> {
 fn describe(t: &Tok) -> String {
     match t {
         Tok::Num(v) => format!("number {v}"),
-        Tok::Name(n) => format!("name '{n}'"),
+        Tok::Name(n) => format!("name '{}'", window(n, 24)),
         Tok::Op(c) => format!("operator '{c}'"),
         Tok::Cmp(c) => format!("comparison '{c}'"),
         Tok::LParen => "'('".into(),
@@ -381,36 +502,44 @@ fn describe(t: &Tok) -> String {
     }
 }
 
-/// Parses an expression whose variables are `names` (slot i is `names[i]`).
-pub fn parse(src: &str, names: &[String]) -> Result<Expr, ExprError> {
-    let toks = tokenize(src)?;
-    let mut p = Parser {
-        toks,
+/// The known names for a message: the first 16, then how many more.
+fn known_names(names: &[String]) -> String {
+    let shown: Vec<String> = names.iter().take(16).map(|n| window(n, 24)).collect();
+    match names.len().saturating_sub(16) {
+        0 => shown.join(", "),
+        more => format!("{}, and {more} more", shown.join(", ")),
+    }
+}
+
+fn parser<'a>(src: &str, names: &'a [String]) -> Result<Parser<'a>, ExprError> {
+    Ok(Parser {
+        toks: tokenize(src)?,
         pos: 0,
         end_col: src.chars().count() + 1,
         names,
-    };
-    let e = p.expr()?;
+        open: 0,
+    })
+}
+
+/// Parses an expression whose variables are `names` (slot i is `names[i]`); at most
+/// [`MAX_SOURCE_CHARS`] characters and [`MAX_DEPTH`] levels.
+pub fn parse(src: &str, names: &[String]) -> Result<Expr, ExprError> {
+    let mut p = parser(src, names)?;
+    let (e, _) = p.expr()?;
     p.finish()?;
     Ok(e)
 }
 
 /// Parses a condition "expr < expr" (or <=, >, >=).
 pub fn parse_condition(src: &str, names: &[String]) -> Result<Condition, ExprError> {
-    let toks = tokenize(src)?;
-    let mut p = Parser {
-        toks,
-        pos: 0,
-        end_col: src.chars().count() + 1,
-        names,
-    };
-    let lhs = p.expr()?;
+    let mut p = parser(src, names)?;
+    let (lhs, _) = p.expr()?;
     let op = match p.peek() {
         Some(Tok::Cmp(c)) => *c,
         _ => return p.err("expected a comparison (<, <=, >, >=)"),
     };
     p.pos += 1;
-    let rhs = p.expr()?;
+    let (rhs, _) = p.expr()?;
     p.finish()?;
     Ok(Condition { lhs, op, rhs })
 }
@@ -441,6 +570,19 @@ impl Expr {
     }
 }
 
+/// The value of an operation, refused when it is not finite (`exp(1000)`, `1/1e-320`).
+fn finite<D: DualNum<Primitive = f64>>(v: D, what: &str, col: usize) -> Result<D, ExprError> {
+    let re = v.re();
+    if re.is_finite() {
+        Ok(v)
+    } else {
+        Err(ExprError::Eval {
+            message: format!("{what} is not finite ({re})"),
+            column: col,
+        })
+    }
+}
+
 /// x op y, for every operator but a power whose exponent is a number
 /// ([`power_of_number`]); `col` is the operator's column, for the error.
 pub(super) fn binary<D: DualNum<Primitive = f64>>(
@@ -449,23 +591,24 @@ pub(super) fn binary<D: DualNum<Primitive = f64>>(
     y: D,
     col: usize,
 ) -> Result<D, ExprError> {
-    Ok(match op {
-        BinOp::Add => x + y,
-        BinOp::Sub => x - y,
-        BinOp::Mul => x * y,
+    let (v, what) = match op {
+        BinOp::Add => (x + y, "the sum"),
+        BinOp::Sub => (x - y, "the difference"),
+        BinOp::Mul => (x * y, "the product"),
         BinOp::Div => {
             if y.re() == 0.0 {
                 return eval_err("division by zero", col);
             }
-            x / y
+            (x / y, "the quotient")
         }
         BinOp::Pow => {
             if x.re() <= 0.0 {
                 return eval_err("a variable power needs a positive base", col);
             }
-            x.powd(y)
+            (x.powd(y), "the power")
         }
-    })
+    };
+    finite(v, what, col)
 }
 
 /// x^n for a number n (an integer power where n is a whole number).
@@ -474,22 +617,30 @@ pub(super) fn power_of_number<D: DualNum<Primitive = f64>>(
     n: f64,
     col: usize,
 ) -> Result<D, ExprError> {
-    if n.fract() == 0.0 && n.abs() <= i32::MAX as f64 {
+    let v = if n.fract() == 0.0 {
         if n < 0.0 && x.re() == 0.0 {
             return eval_err("zero to a negative power", col);
         }
-        Ok(x.powi(n as i32))
+        if n.abs() <= POWI_MAX {
+            // |n| <= 1024: n(n-1)(n-2) fits in num-dual's i32 arithmetic
+            x.powi(n as i32)
+        } else {
+            // derivative factors n, n(n-1), n(n-1)(n-2) in f64; x^(n-3) by the
+            // IEEE pow, which is exact in sign for an integer n and a negative x
+            x.powf(n)
+        }
     } else {
         if x.re() < 0.0 {
             return eval_err("non-integer power of a negative number", col);
         }
-        Ok(x.powf(n))
-    }
+        x.powf(n)
+    };
+    finite(v, "the power", col)
 }
 
 /// f(x); `col` is the function's column, for the error.
 pub(super) fn call<D: DualNum<Primitive = f64>>(f: Func, x: D, col: usize) -> Result<D, ExprError> {
-    Ok(match f {
+    let v = match f {
         Func::Sqrt => {
             if x.re() < 0.0 {
                 return eval_err("square root of a negative number", col);
@@ -507,7 +658,8 @@ pub(super) fn call<D: DualNum<Primitive = f64>>(f: Func, x: D, col: usize) -> Re
             x.ln()
         }
         Func::Abs => x.abs(),
-    })
+    };
+    finite(v, f.name(), col)
 }
 
 /// Prints the expression fully parenthesised, so that it parses back to the same tree.

@@ -61,9 +61,22 @@ pub enum LagrangeError {
         /// Time of the state.
         t: f64,
     },
-    /// Evaluating L, D or Q failed.
+    /// Evaluating L, D or Q failed (the message names the state).
     #[error("evaluation failed: {0}")]
     Eval(String),
+    /// A derived quantity (or the state itself) is not finite at this state: an
+    /// overflow in L or D (`exp(1000)`), or a derivative that does not exist there.
+    #[error("{quantity} is not finite ({value}) at t = {t} s ({state})")]
+    NotFinite {
+        /// Which quantity: L, a derivative such as ∂²L/∂x_dot∂x_dot, D, Q or q̈.
+        quantity: String,
+        /// Its value (inf or NaN).
+        value: f64,
+        /// Time of the state.
+        t: f64,
+        /// The state, its first coordinates and velocities.
+        state: String,
+    },
     /// The state has the wrong length.
     #[error("expected {expected} values, got {got}")]
     Dimension {
@@ -106,6 +119,39 @@ pub trait System {
     fn forces(&self, _t: f64, _q: &[f64], _qd: &[f64]) -> Result<Vec<f64>, LagrangeError> {
         Ok(vec![0.0; self.dof()])
     }
+
+    /// The name of coordinate i (0-based) in messages. Default: q1, q2, …
+    fn coordinate_name(&self, i: usize) -> String {
+        format!("q{}", i + 1)
+    }
+}
+
+/// How many coordinates a message shows of a state.
+const STATE_SHOWN: usize = 4;
+
+/// The state for a message: its first few coordinates and velocities by name.
+fn state_text<S: System>(sys: &S, q: &[f64], qd: &[f64]) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for (i, (x, v)) in q.iter().zip(qd).enumerate().take(STATE_SHOWN) {
+        let name = sys.coordinate_name(i);
+        parts.push(format!("{name} = {x}, {name}_dot = {v}"));
+    }
+    if q.len() > STATE_SHOWN {
+        parts.push(format!("… {} coordinates in all", q.len()));
+    }
+    parts.join(", ")
+}
+
+/// The first non-finite entry of `values`, named by `name(index)`.
+fn first_non_finite(
+    values: impl IntoIterator<Item = f64>,
+    name: impl Fn(usize) -> String,
+) -> Option<(String, f64)> {
+    values
+        .into_iter()
+        .enumerate()
+        .find(|(_, v)| !v.is_finite())
+        .map(|(i, v)| (name(i), v))
 }
 
 /// The pieces of the Euler-Lagrange equations at one state.
@@ -141,11 +187,39 @@ fn check_len(expected: usize, got: usize) -> Result<(), LagrangeError> {
     }
 }
 
-/// Derives the equations of motion at (t, q, q̇) and solves them for q̈.
+/// Derives the equations of motion at (t, q, q̇) and solves them for q̈. A state, or a
+/// quantity the equations use (L, its first and second derivatives, D, ∂D/∂q̇, Q, q̈),
+/// that is not finite is a [`LagrangeError::NotFinite`] naming it; an evaluation error
+/// names the state.
 pub fn derive<S: System>(sys: &S, t: f64, q: &[f64], qd: &[f64]) -> Result<Derived, LagrangeError> {
     let n = sys.dof();
     check_len(n, q.len())?;
     check_len(n, qd.len())?;
+    let state = || state_text(sys, q, qd);
+    let not_finite = |(quantity, value): (String, f64)| LagrangeError::NotFinite {
+        quantity,
+        value,
+        t,
+        state: state(),
+    };
+    let at_state = |e: LagrangeError| match e {
+        LagrangeError::Eval(m) => LagrangeError::Eval(format!("{m}, at t = {t} s ({})", state())),
+        other => other,
+    };
+    // names of the slots of z = (q, q̇, t)
+    let z_name = |k: usize| -> String {
+        if k < n {
+            sys.coordinate_name(k)
+        } else if k < 2 * n {
+            format!("{}_dot", sys.coordinate_name(k - n))
+        } else {
+            "t".into()
+        }
+    };
+    let z_values = q.iter().chain(qd).chain([&t]).copied();
+    if let Some((name, v)) = first_non_finite(z_values, z_name) {
+        return Err(not_finite((format!("the state's {name}"), v)));
+    }
     let mut z = DVector::zeros(2 * n + 1);
     z.rows_mut(0, n).copy_from_slice(q);
     z.rows_mut(n, n).copy_from_slice(qd);
@@ -156,15 +230,17 @@ pub fn derive<S: System>(sys: &S, t: f64, q: &[f64], qd: &[f64]) -> Result<Deriv
             sys.lagrangian(v[2 * n].clone(), &v[..n], &v[n..2 * n])
         },
         &z,
-    )?;
+    )
+    .map_err(at_state)?;
     let (dval, dgrad) = gradient(
         |z: DVector<_>| {
             let v: Vec<_> = z.iter().cloned().collect();
             sys.dissipation(&v[..n], &v[n..2 * n])
         },
         &z,
-    )?;
-    let forces = DVector::from_vec(sys.forces(t, q, qd)?);
+    )
+    .map_err(at_state)?;
+    let forces = DVector::from_vec(sys.forces(t, q, qd).map_err(at_state)?);
     check_len(n, forces.len())?;
     let mass = h.view((n, n), (n, n)).into_owned();
     let mixed = h.view((n, 0), (n, n)).into_owned();
@@ -172,13 +248,35 @@ pub fn derive<S: System>(sys: &S, t: f64, q: &[f64], qd: &[f64]) -> Result<Deriv
     let dl_dq = grad.rows(0, n).into_owned();
     let momenta = grad.rows(n, n).into_owned();
     let dd = dgrad.rows(n, n).into_owned();
+    // every quantity the equations use, in the order a reader derives them
+    let checks = [
+        first_non_finite([l], |_| "the Lagrangian L".into()),
+        first_non_finite(dl_dq.iter().copied(), |i| format!("∂L/∂{}", z_name(i))),
+        first_non_finite(momenta.iter().copied(), |i| format!("∂L/∂{}", z_name(n + i))),
+        // column-major: entry k is row k % n, column k / n
+        first_non_finite(mass.iter().copied(), |k| {
+            format!("∂²L/∂{}∂{}", z_name(n + k % n), z_name(n + k / n))
+        }),
+        first_non_finite(mixed.iter().copied(), |k| {
+            format!("∂²L/∂{}∂{}", z_name(n + k % n), z_name(k / n))
+        }),
+        first_non_finite(ldt.iter().copied(), |i| format!("∂²L/∂{}∂t", z_name(n + i))),
+        first_non_finite([dval], |_| "the dissipation function D".into()),
+        first_non_finite(dd.iter().copied(), |i| format!("∂D/∂{}", z_name(n + i))),
+        first_non_finite(forces.iter().copied(), |i| {
+            format!("the generalized force on {}", z_name(i))
+        }),
+    ];
+    if let Some(bad) = checks.into_iter().flatten().next() {
+        return Err(not_finite(bad));
+    }
     let qdv = DVector::from_column_slice(qd);
     let rhs = &dl_dq - &mixed * &qdv - &ldt - &dd + &forces;
     let acc = solve(&mass, &rhs).ok_or(LagrangeError::SingularMassMatrix { t })?;
-    if acc.iter().any(|a| !a.is_finite()) {
-        return Err(LagrangeError::Eval(format!(
-            "non-finite acceleration at t = {t}"
-        )));
+    if let Some(bad) = first_non_finite(acc.iter().copied(), |i| {
+        format!("the acceleration of {}", z_name(i))
+    }) {
+        return Err(not_finite(bad));
     }
     Ok(Derived {
         lagrangian: l,
@@ -247,11 +345,12 @@ pub struct Sample {
 /// How a run ended.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {
-    /// Samples at the requested spacing strictly before the run's end (t = 0, dt, 2dt,
-    /// …), then, when the event stopped the run, the state at the event (a run that
-    /// reaches its end time has its final state in `last` only).
+    /// Samples at the requested spacing before the run's end (t = 0, dt, 2dt, …), then
+    /// the final state, at the end time or at the event: the last sample is always
+    /// `last`, whether or not the end time is a multiple of dt. A grid time within
+    /// 1e-9 dt of the end is the final sample itself, not a second one.
     pub samples: Vec<Sample>,
-    /// The final state.
+    /// The final state (also the last of `samples`).
     pub last: Sample,
     /// Whether the stop event fired (else the run reached its end time).
     pub stopped_by_event: bool,
@@ -341,8 +440,10 @@ fn run<S: System>(
     let mut next = 1u64;
     loop {
         if rk.t() >= settings.t_end {
+            let last = sample(rk.t(), rk.y());
+            samples.push(last.clone());
             return Ok(Trajectory {
-                last: sample(rk.t(), rk.y()),
+                last,
                 samples,
                 stopped_by_event: false,
             });
@@ -361,7 +462,15 @@ fn run<S: System>(
             Some(te) => (te, watch.as_ref().map(|w| rk.event_state(w, te))),
             None => (rk.t(), None),
         };
-        while (next as f64) * settings.sample_dt < t_stop {
+        // grid times before the stop; the run's end (the event or t_end) is itself the
+        // final sample, so a grid time within rounding of it is left to that
+        let ends = event_time.is_some() || rk.t() >= settings.t_end;
+        let cut = if ends {
+            t_stop - 1e-9 * settings.sample_dt
+        } else {
+            t_stop
+        };
+        while (next as f64) * settings.sample_dt < cut {
             let ts = next as f64 * settings.sample_dt;
             let ys = rk.interpolate(ts);
             samples.push(sample(ts, &ys));
@@ -602,6 +711,9 @@ impl ExprSystem {
 impl System for ExprSystem {
     fn dof(&self) -> usize {
         self.coords.len()
+    }
+    fn coordinate_name(&self, i: usize) -> String {
+        expr::window(&self.coords[i], 24)
     }
     fn lagrangian<D: DualNum<Primitive = f64>>(
         &self,
