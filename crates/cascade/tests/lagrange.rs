@@ -426,3 +426,232 @@ fn too_many_coordinates_is_an_error() {
     // The constant and the parameter's range are the same bound.
     assert_eq!(Param::Coordinates.range().max, MAX_COORDINATES as f64);
 }
+
+// ---- issue 11: bounded expressions, safe powers, non-finite values, the last sample ----
+
+use cascade::lagrange::expr::{
+    parse, parse_condition, ExprError, MAX_DEPTH, MAX_NESTING, MAX_SOURCE_CHARS,
+};
+
+/// Runs `f` on a thread with the default main-thread stack (8 MB), as the binary does.
+fn on_main_sized_stack(f: impl FnOnce() + Send + 'static) {
+    std::thread::Builder::new()
+        .stack_size(8 << 20)
+        .spawn(f)
+        .unwrap()
+        .join()
+        .unwrap();
+}
+
+fn one_coord() -> Vec<String> {
+    ExprSystem::names(&["x".to_string()], &[])
+}
+
+/// The deepest sources of each shape the limits allow, and one level more: the first
+/// goes through every recursive pass (parse, Display and re-parse, tree evaluation in
+/// f64 and second-order duals, sharing into a DAG, Hessian, clone, compare, Debug, drop)
+/// on an 8 MB stack; the second is refused with the limit and the column where it was
+/// crossed.
+#[test]
+fn nesting_is_bounded_at_the_limit() {
+    let (d, k) = (MAX_DEPTH, MAX_NESTING);
+    let depth = format!(
+        "expression is deeper than the limit of {d} levels (each sign, operator, function \
+         and further term of a sum or product is one)"
+    );
+    let nesting =
+        format!("more than {k} parentheses, function calls and powers open inside one another");
+    // (source at the limit, source one level deeper, the message, its column)
+    let shapes: Vec<(String, String, String, usize)> = vec![
+        (
+            format!("{}x_dot{}", "(".repeat(k), ")".repeat(k)),
+            format!("{}x_dot{}", "(".repeat(k + 1), ")".repeat(k + 1)),
+            nesting.clone(),
+            k + 1,
+        ),
+        (
+            format!("{}x_dot{}", "sqrt(".repeat(k), ")".repeat(k)),
+            format!("{}x_dot{}", "sqrt(".repeat(k + 1), ")".repeat(k + 1)),
+            nesting.clone(),
+            5 * k + 1,
+        ),
+        // a^b^c is right-nested: each exponent is open inside the one before
+        (
+            format!("{}x_dot", "1^".repeat(k)),
+            format!("{}x_dot", "1^".repeat(k + 1)),
+            nesting.clone(),
+            2 * k + 2,
+        ),
+        // signs nest from the inside out: the outermost crosses the limit
+        (
+            format!("{}x_dot", "-".repeat(d - 1)),
+            format!("{}x_dot", "-".repeat(d)),
+            depth.clone(),
+            1,
+        ),
+        // a flat sum of n terms is n - 1 levels over its terms
+        (
+            vec!["x_dot^2"; d - 1].join("+"),
+            vec!["x_dot^2"; d].join("+"),
+            depth.clone(),
+            8 * (d - 1),
+        ),
+        (
+            vec!["x_dot"; d].join("*"),
+            vec!["x_dot"; d + 1].join("*"),
+            depth.clone(),
+            6 * d,
+        ),
+    ];
+    on_main_sized_stack(move || {
+        use num_dual::Dual2_64;
+        let names = one_coord();
+        for (ok, deeper, message, col) in &shapes {
+            let e = parse(ok, &names).unwrap_or_else(|e| panic!("{e}"));
+            let shown = e.to_string();
+            // the printed form parses back (or is refused only for the limit: printing
+            // parenthesises every operation)
+            match parse(&shown, &names) {
+                Ok(again) => assert_eq!(again.eval::<f64>(&[0.1, 1.5, 0.0]), e.eval(&[0.1, 1.5, 0.0])),
+                Err(ExprError::Parse { message, .. }) => {
+                    assert!(message.contains("limit") || message.contains("open inside"), "{message}")
+                }
+                Err(other) => panic!("{other}"),
+            }
+            let v = e.eval::<f64>(&[0.1, 1.5, 0.0]);
+            let dual = e.eval(&[Dual2_64::from(0.1), Dual2_64::new(1.5, 1.0, 0.0), Dual2_64::from(0.0)]);
+            if let (Ok(v), Ok(dv)) = (&v, &dual) {
+                assert_eq!(v.to_bits(), dv.re.to_bits(), "{}", &ok[..20]);
+            }
+            let copy = e.clone();
+            assert!(copy == e);
+            assert!(format!("{e:?}").contains("Var(1, \"x_dot\")"));
+            drop(copy);
+            // the engine's DAG and its Hessian; a Lagrangian without kinetic energy in
+            // x_dot may be singular, which is an answer too, never a crash
+            let sys = ExprSystem::new(&["x".to_string()], ok, None, &[]).unwrap();
+            let r = accelerations(&sys, 0.0, &[0.1], &[1.5]);
+            assert!(
+                matches!(
+                    r,
+                    Ok(_) | Err(LagrangeError::SingularMassMatrix { .. })
+                        | Err(LagrangeError::Eval(_))
+                        | Err(LagrangeError::NotFinite { .. })
+                ),
+                "{r:?}"
+            );
+            let c = parse_condition(&format!("{ok} < {ok}"), &names).unwrap();
+            assert!(c.lhs.to_string() == c.rhs.to_string());
+            let err = parse(deeper, &names).unwrap_err();
+            assert_eq!(
+                err,
+                ExprError::Parse {
+                    message: message.clone(),
+                    column: *col,
+                },
+                "{}",
+                &deeper[..20]
+            );
+        }
+    });
+}
+
+/// The length limit: a flat sum filling MAX_SOURCE_CHARS is refused for its depth (not
+/// overflowed), one character more for its length, at the column after the limit.
+#[test]
+fn length_is_bounded() {
+    let names = one_coord();
+    let at_limit = format!("{}x", "x+".repeat((MAX_SOURCE_CHARS - 1) / 2));
+    assert_eq!(at_limit.len(), MAX_SOURCE_CHARS - 1);
+    let e = parse(&at_limit, &names).unwrap_err();
+    assert!(e.to_string().contains("deeper than the limit of 1000"), "{e}");
+    let spaced = format!("x_dot{}", " ".repeat(MAX_SOURCE_CHARS - 5));
+    assert!(parse(&spaced, &names).is_ok());
+    let e = parse(&format!("{spaced} "), &names).unwrap_err();
+    assert_eq!(
+        e,
+        ExprError::Parse {
+            message: "expression of 65537 characters is longer than the limit of 65536".into(),
+            column: 65537,
+        }
+    );
+}
+
+/// L = x_dot^n/(n(n-1)) + F x has M = x_dot^(n-2) and ∂L/∂x = F, so ẍ = F/x_dot^(n-2):
+/// for n beyond i32's n(n-1) (46342) and beyond powi's range, even and odd, at a
+/// negative velocity too (the wrong sign was the bug), to 1e-12 relative (plus n ulps at
+/// n = 10^6: x^n amplifies the rounding of either way of computing it n-fold). Closed
+/// form evaluated in plain f64 by powi on a value near 1 (n - 2 < 2^31).
+#[test]
+fn large_integer_powers_are_exact() {
+    let f = 1e-4;
+    for n in [3i64, 1000, 1024, 1025, 2001, 46341, 46342, 1_000_001] {
+        let l = format!("x_dot^{n}/({n}*{}) + {f}*x", n - 1);
+        let sys = ExprSystem::new(&["x".to_string()], &l, None, &[]).unwrap();
+        for v in [1.0001, -1.0001, 0.9999, 1.0] {
+            let a = accelerations(&sys, 0.0, &[0.3], &[v]).unwrap()[0];
+            let want = f / v.powi((n - 2) as i32);
+            let tol = 1e-12 + n as f64 * f64::EPSILON;
+            assert!(close(a, want, tol) && a.signum() == want.signum(), "n = {n}, v = {v}: {a} vs {want}");
+        }
+    }
+    // an exponent whose power overflows is an error naming it, not a wrong answer
+    let sys = ExprSystem::new(&["x".to_string()], "x_dot^46342 + x_dot^2", None, &[]).unwrap();
+    let e = accelerations(&sys, 0.0, &[0.0], &[2.0]).unwrap_err();
+    assert!(e.to_string().contains("the power is not finite (inf) at column 6"), "{e}");
+}
+
+/// Non-finite values: a literal that overflows is a parse error at its column; a value
+/// that overflows at the state names the operation, its column and the state; a
+/// derivative that does not exist (sqrt's at 0) names the quantity; none of them is
+/// called a singular mass matrix.
+#[test]
+fn non_finite_values_are_named() {
+    let names = one_coord();
+    let e = parse("x_dot^2 + 1e999", &names).unwrap_err();
+    assert_eq!(
+        e,
+        ExprError::Parse {
+            message: "number '1e999' is not finite in f64 (magnitudes up to 1.7976931348623157e308)".into(),
+            column: 11,
+        }
+    );
+    let long = format!("1{}", "0".repeat(400));
+    let e = parse(&long, &names).unwrap_err().to_string();
+    assert!(e.contains("'100000000000000000000000…'") && e.len() < 120, "{e}");
+    let sys = ExprSystem::new(&["x".to_string()], "x_dot^2 + exp(1000*x)", None, &[]).unwrap();
+    assert!(accelerations(&sys, 0.0, &[0.0], &[1.0]).is_ok());
+    let e = accelerations(&sys, 0.0, &[1.0], &[2.0]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "evaluation failed: in the Lagrangian: exp is not finite (inf) at column 11, at t = 0 s (x = 1, x_dot = 2)"
+    );
+    // L = x_dot^2 + sqrt(x_dot^2): finite value at rest, no derivative there
+    let sys = ExprSystem::new(&["x".to_string()], "x_dot^2 + sqrt(x_dot^2)", None, &[]).unwrap();
+    let e = accelerations(&sys, 0.0, &[0.0], &[0.0]).unwrap_err();
+    let LagrangeError::NotFinite { quantity, t, .. } = &e else { panic!("{e:?}") };
+    assert!(quantity.starts_with("∂") && *t == 0.0, "{e}");
+    // a non-finite state is named as such
+    let e = accelerations(&sys, 0.0, &[f64::NAN], &[1.0]).unwrap_err();
+    assert!(e.to_string().starts_with("the state's x is not finite (NaN)"), "{e}");
+}
+
+/// The final state is the last sample, at t_end whether or not it is a multiple of the
+/// step, and exactly once: free motion x = v t checks every sample's value.
+#[test]
+fn the_last_sample_is_at_the_end() {
+    let sys = ExprSystem::new(&["x".to_string()], "0.5*x_dot^2", None, &[]).unwrap();
+    // (t_end, step, expected sample count: the grid before t_end, then t_end)
+    for (t_end, dt, count) in [(0.05, 0.01, 6), (0.05, 0.02, 4), (0.3, 0.1, 4), (1.0, 0.3, 5), (0.07, 0.01, 8)] {
+        let settings = RunSettings { t_end, sample_dt: dt, integrator: Settings::default() };
+        let tr = simulate(&sys, &[0.0], &[2.0], settings, None).unwrap();
+        assert_eq!(tr.samples.len(), count, "{t_end} / {dt}");
+        assert_eq!(tr.samples.last(), Some(&tr.last));
+        assert_eq!(tr.last.t, t_end);
+        for (i, s) in tr.samples.iter().enumerate() {
+            let want_t = if i + 1 == count { t_end } else { i as f64 * dt };
+            assert!((s.t - want_t).abs() < 1e-15, "{t_end}/{dt}: sample {i} at {}", s.t);
+            assert!(close(s.q[0], 2.0 * s.t, 1e-12));
+        }
+    }
+}

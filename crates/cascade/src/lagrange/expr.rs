@@ -20,12 +20,12 @@
 //! a non-integer power of a negative base, and any operation whose value is not finite
 //! (`exp(1000)`); a number literal must be finite (`1e999` is refused).
 //!
-//! Bounds: a source holds at most [`MAX_SOURCE_CHARS`] characters and nests at most
-//! [`MAX_DEPTH`] levels, counting each parenthesis, function call, sign and power, and
-//! each further term of a sum or product (a + b + c is (a + b) + c, two levels). Every
-//! pass over a tree (parsing, evaluation, printing, sharing, dropping) recurses once per
-//! level, so the bound keeps them all within the default 8 MB main-thread stack, also
-//! in debug builds.
+//! Bounds: a source holds at most [`MAX_SOURCE_CHARS`] characters, opens at most
+//! [`MAX_NESTING`] parentheses, function calls and powers inside one another, and
+//! builds a tree at most [`MAX_DEPTH`] levels deep (each sign, operator and function is
+//! a level, and each further term of a sum or product: a + b + c is (a + b) + c). The
+//! parser and every pass over a tree recurse, so these bounds keep them all within the
+//! default 8 MB main-thread stack, also in debug builds.
 //!
 //! ```
 //! use cascade::lagrange::expr::parse;
@@ -45,11 +45,19 @@ use thiserror::Error;
 /// eight times the twenty-link pendulum chain's Lagrangian (7.8 k) written out in full.
 pub const MAX_SOURCE_CHARS: usize = 65_536;
 
-/// The deepest nesting [`parse`] and [`parse_condition`] take: levels of parentheses,
-/// function calls, signs and powers, and the terms of a sum or product chain (a sum of
-/// k terms is k - 1 levels). A real Lagrangian nests a few tens of levels, and a flat
-/// sum over every coordinate and velocity of the largest system (256 coordinates) fits.
+/// The deepest tree [`parse`] and [`parse_condition`] build, in levels: each sign,
+/// operator and function adds one to the levels below it, and a chain such as a sum of k
+/// terms is k - 1 levels over its terms (a + b + c is (a + b) + c). A real Lagrangian is
+/// a few tens of levels deep, and a flat sum over every coordinate and velocity of the
+/// largest system (256 coordinates) fits. Every pass over a tree (evaluation, printing,
+/// sharing, comparing, dropping) recurses once per level: at this depth each stays
+/// under 4 MB of stack in a debug build, within the default 8 MB main thread.
 pub const MAX_DEPTH: usize = 1000;
+
+/// The most parentheses, function calls and powers [`parse`] takes open inside one
+/// another: the parser recurses through each (about 10 kB of stack apiece in a debug
+/// build, 2.5 MB at the limit).
+pub const MAX_NESTING: usize = 256;
 
 /// Integer powers x^n with |n| up to this use num-dual's `powi` (whose third derivative
 /// n(n-1)(n-2) must fit in an i32); larger whole exponents use `powf`, exact for a
@@ -289,8 +297,8 @@ struct Parser<'a> {
     pos: usize,
     end_col: usize,
     names: &'a [String],
-    /// Levels open around the current token (parentheses, calls, signs, exponents):
-    /// bounded before each recursive descent, so that the parser's own recursion is.
+    /// Parentheses, calls and exponents open around the current token: bounded before
+    /// each recursive descent, so that the parser's own recursion is.
     open: usize,
 }
 
@@ -300,8 +308,8 @@ type Sub = (Expr, usize);
 fn too_deep<T>(column: usize) -> Result<T, ExprError> {
     Err(ExprError::Parse {
         message: format!(
-            "expression nests deeper than the limit of {MAX_DEPTH} levels (each parenthesis, \
-             function, sign, power and further term of a sum or product is one)"
+            "expression is deeper than the limit of {MAX_DEPTH} levels (each sign, operator, \
+             function and further term of a sum or product is one)"
         ),
         column,
     })
@@ -335,10 +343,16 @@ impl Parser<'_> {
         })
     }
 
-    /// Opens one level at `column` (before descending into it).
+    /// Opens a parenthesis, call or exponent at `column`, before descending into it.
     fn enter(&mut self, column: usize) -> Result<(), ExprError> {
-        if self.open + 1 >= MAX_DEPTH {
-            return too_deep(column);
+        if self.open >= MAX_NESTING {
+            return Err(ExprError::Parse {
+                message: format!(
+                    "more than {MAX_NESTING} parentheses, function calls and powers open \
+                     inside one another"
+                ),
+                column,
+            });
         }
         self.open += 1;
         Ok(())
@@ -374,32 +388,19 @@ impl Parser<'_> {
         Ok((lhs, d))
     }
 
-    /// Signs: a chain of them is parsed in a loop, then nested from the inside out.
+    /// Signs: a chain of them is read in a loop, then nested from the inside out.
     fn unary(&mut self) -> Result<Sub, ExprError> {
         let mut negs = Vec::new();
-        loop {
-            match self.peek() {
-                Some(Tok::Op('-')) => {
-                    let col = self.col();
-                    self.enter(col)?;
-                    negs.push(col);
-                }
-                Some(Tok::Op('+')) => {
-                    let col = self.col();
-                    self.enter(col)?;
-                    negs.push(0);
-                }
-                _ => break,
+        while let Some(Tok::Op(c @ ('-' | '+'))) = self.peek() {
+            if *c == '-' {
+                negs.push(self.col());
             }
             self.pos += 1;
         }
         let (mut e, mut d) = self.power()?;
         while let Some(col) = negs.pop() {
-            self.leave();
-            if col != 0 {
-                d = level(d, col)?;
-                e = Expr::Neg(Box::new(e));
-            }
+            d = level(d, col)?;
+            e = Expr::Neg(Box::new(e));
         }
         Ok((e, d))
     }
@@ -473,7 +474,7 @@ impl Parser<'_> {
                     return self.err("expected ')': unbalanced parenthesis");
                 }
                 self.pos += 1;
-                Ok((e, level(d, col)?))
+                Ok((e, d))
             }
             Some(Tok::RParen) => self.err("unexpected ')': unbalanced parenthesis"),
             Some(Tok::Op(c)) => self.err(format!("unexpected operator '{c}'")),
