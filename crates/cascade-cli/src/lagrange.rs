@@ -134,7 +134,11 @@ fn expr_error(flag: &str, src: &str, e: ExprError) -> UserError {
         caret += 1;
     }
     // control characters would break the caret's alignment
-    line.extend(chars[start..end].iter().map(|&c| if c.is_control() { ' ' } else { c }));
+    line.extend(
+        chars[start..end]
+            .iter()
+            .map(|&c| if c.is_control() { ' ' } else { c }),
+    );
     if end < chars.len() {
         line.push('…');
     }
@@ -155,11 +159,12 @@ fn is_name(s: &str) -> bool {
 fn pairs(flag: &str, s: &str) -> Result<Vec<(String, f64)>, UserError> {
     let mut out = Vec::new();
     for item in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        let (n, v) = item
-            .split_once('=')
-            .ok_or_else(|| {
-                UserError(format!("{flag}: expected name=value, got '{}'", short(item)))
-            })?;
+        let (n, v) = item.split_once('=').ok_or_else(|| {
+            UserError(format!(
+                "{flag}: expected name=value, got '{}'",
+                short(item)
+            ))
+        })?;
         let (n, v) = (n.trim(), v.trim());
         if !is_name(n) {
             return Err(UserError(format!(
@@ -167,9 +172,7 @@ fn pairs(flag: &str, s: &str) -> Result<Vec<(String, f64)>, UserError> {
                 short(n)
             )));
         }
-        let x: f64 = v
-            .parse()
-            .map_err(|_| {
+        let x: f64 = v.parse().map_err(|_| {
             UserError(format!(
                 "{flag}: {} must be a number, got '{}'",
                 short(n),

@@ -53,15 +53,31 @@ fn item1_deep_and_long_expressions_are_refused_with_the_column() {
     refused(&lagrange(&parens, &[]), 257, nesting);
     let sum = vec!["x_dot^2"; 12_000].join("+");
     refused(&lagrange(&sum, &[]), 65537, length);
-    refused(&lagrange(&format!("{}x_dot", "-".repeat(100_000)), &[]), 65537, length);
-    refused(&lagrange(&format!("{}x_dot", "x^".repeat(60_000)), &[]), 65537, length);
+    refused(
+        &lagrange(&format!("{}x_dot", "-".repeat(100_000)), &[]),
+        65537,
+        length,
+    );
+    refused(
+        &lagrange(&format!("{}x_dot", "x^".repeat(60_000)), &[]),
+        65537,
+        length,
+    );
     let sqrts = format!("{}x_dot{}", "sqrt(".repeat(20_000), ")".repeat(20_000));
     refused(&lagrange(&sqrts, &[]), 65537, length);
     // within the length limit, one level too deep: the column where it crossed
     let sum = vec!["x_dot^2"; 1000].join("+");
     refused(&lagrange(&sum, &[]), 8 * 999, depth);
-    refused(&lagrange(&format!("{}x_dot^2", "-".repeat(1000)), &[]), 2, depth);
-    refused(&lagrange(&format!("{}x_dot", "x^".repeat(1000)), &[]), 514, nesting);
+    refused(
+        &lagrange(&format!("{}x_dot^2", "-".repeat(1000)), &[]),
+        2,
+        depth,
+    );
+    refused(
+        &lagrange(&format!("{}x_dot", "x^".repeat(1000)), &[]),
+        514,
+        nesting,
+    );
     let sqrts = format!("{}x_dot{}", "sqrt(".repeat(1000), ")".repeat(1000));
     refused(&lagrange(&sqrts, &[]), 1281, nesting);
     // --until and --dissipation go through the same parser
@@ -111,8 +127,14 @@ fn item2_huge_integer_power_follows_the_closed_form() {
         let want_xd = (1.0 + a).powf(1.0 / m);
         let want_x = ((1.0 + a).powf(1.0 / m + 1.0) - 1.0) / (a * (1.0 / m + 1.0));
         assert!(xd > 1.0, "n = {n}: the velocity must grow, got {xd}");
-        assert!((xd - want_xd).abs() < 1e-9 * want_xd, "n = {n}: {xd} vs {want_xd}");
-        assert!((x - want_x).abs() < 1e-9 * want_x, "n = {n}: {x} vs {want_x}");
+        assert!(
+            (xd - want_xd).abs() < 1e-9 * want_xd,
+            "n = {n}: {xd} vs {want_xd}"
+        );
+        assert!(
+            (x - want_x).abs() < 1e-9 * want_x,
+            "n = {n}: {x} vs {want_x}"
+        );
     }
 }
 
@@ -122,8 +144,16 @@ fn item2_huge_integer_power_follows_the_closed_form() {
 #[test]
 fn item12_non_finite_values_are_named_not_singular() {
     let out = lagrange("0.5*x_dot^2 + 1e999", &[]);
-    refused(&out, 15, "number '1e999' is not finite in f64 (magnitudes up to 1.797");
-    assert!(stderr(&out).contains("\n  0.5*x_dot^2 + 1e999\n                ^"), "{}", stderr(&out));
+    refused(
+        &out,
+        15,
+        "number '1e999' is not finite in f64 (magnitudes up to 1.797",
+    );
+    assert!(
+        stderr(&out).contains("\n  0.5*x_dot^2 + 1e999\n                ^"),
+        "{}",
+        stderr(&out)
+    );
     let out = lagrange("0.5*x_dot^2 + exp(1000)", &[]);
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(
@@ -139,14 +169,20 @@ fn item12_non_finite_values_are_named_not_singular() {
     );
     assert_eq!(out.status.code(), Some(2));
     let err = stderr(&out);
-    assert!(err.contains("exp is not finite (inf) at column 22, at t = 7.0"), "{err}");
+    assert!(
+        err.contains("exp is not finite (inf) at column 22, at t = 7.0"),
+        "{err}"
+    );
     assert!(err.contains("(x = 709.7"), "{err}");
     assert!(!err.contains("singular"), "{err}");
     // no derivative at rest: sqrt(x_dot^2) = |x_dot|
     let out = lagrange("x_dot^2 + sqrt(x_dot^2)", &[]);
     assert_eq!(out.status.code(), Some(2));
     let err = stderr(&out);
-    assert!(err.contains("is not finite") && err.contains("at t = 0 s (x = 0, x_dot = 0)"), "{err}");
+    assert!(
+        err.contains("is not finite") && err.contains("at t = 0 s (x = 0, x_dot = 0)"),
+        "{err}"
+    );
     assert!(!err.contains("singular"), "{err}");
     // a 60,000-character source with an error at its end: the window, not the source
     let long = format!("{}x_dot^2 + $", "x_dot^2 + ".repeat(6000));
@@ -158,7 +194,10 @@ fn item12_non_finite_values_are_named_not_singular() {
     let out = lagrange(&format!("x_dot^2 + {}", "z".repeat(50_000)), &[]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).len() < 600, "{}", &stderr(&out)[..600]);
-    let out = lagrange("x_dot^2", &["--param", &format!("k={}", "9".repeat(50_000))]);
+    let out = lagrange(
+        "x_dot^2",
+        &["--param", &format!("k={}", "9".repeat(50_000))],
+    );
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).len() < 300, "{}", &stderr(&out)[..300]);
 }
@@ -168,24 +207,23 @@ fn item12_non_finite_values_are_named_not_singular() {
 #[test]
 fn item13_the_last_sample_at_t_end_is_written() {
     for (step, count) in [("0.01", 6usize), ("0.02", 4), ("0.03", 3)] {
-        let base = [
-            "--initial",
-            "x_dot=2",
-            "--t-end",
-            "0.05",
-            "--step",
-            step,
-        ];
+        let base = ["--initial", "x_dot=2", "--t-end", "0.05", "--step", step];
         let csv = lagrange("0.5*x_dot^2", &[&base[..], &["--format", "csv"]].concat());
         assert_eq!(csv.status.code(), Some(0), "{}", stderr(&csv));
         let text = stdout(&csv);
         let rows: Vec<&str> = text.lines().skip(1).collect();
         assert_eq!(rows.len(), count, "{step}: {text}");
-        let last: Vec<f64> = rows[count - 1].split(',').map(|v| v.parse().unwrap()).collect();
+        let last: Vec<f64> = rows[count - 1]
+            .split(',')
+            .map(|v| v.parse().unwrap())
+            .collect();
         assert_eq!(last[0], 0.05, "{step}: {text}");
         assert!((last[1] - 0.1).abs() < 1e-12 && last.iter().all(|v| v.is_finite()));
         // every row once, in order
-        let ts: Vec<f64> = rows.iter().map(|r| r.split(',').next().unwrap().parse().unwrap()).collect();
+        let ts: Vec<f64> = rows
+            .iter()
+            .map(|r| r.split(',').next().unwrap().parse().unwrap())
+            .collect();
         assert!(ts.windows(2).all(|w| w[0] < w[1]), "{ts:?}");
 
         let json = lagrange("0.5*x_dot^2", &[&base[..], &["--json"]].concat());
@@ -199,7 +237,9 @@ fn item13_the_last_sample_at_t_end_is_written() {
         let txt = lagrange("0.5*x_dot^2", &base);
         assert_eq!(txt.status.code(), Some(0));
         assert!(
-            stdout(&txt).starts_with(&format!("reached --t-end at t = 0.05 s after {count} samples")),
+            stdout(&txt).starts_with(&format!(
+                "reached --t-end at t = 0.05 s after {count} samples"
+            )),
             "{}",
             stdout(&txt)
         );

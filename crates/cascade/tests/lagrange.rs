@@ -512,14 +512,24 @@ fn nesting_is_bounded_at_the_limit() {
             // the printed form parses back (or is refused only for the limit: printing
             // parenthesises every operation)
             match parse(&shown, &names) {
-                Ok(again) => assert_eq!(again.eval::<f64>(&[0.1, 1.5, 0.0]), e.eval(&[0.1, 1.5, 0.0])),
+                Ok(again) => assert_eq!(
+                    again.eval::<f64>(&[0.1, 1.5, 0.0]),
+                    e.eval(&[0.1, 1.5, 0.0])
+                ),
                 Err(ExprError::Parse { message, .. }) => {
-                    assert!(message.contains("limit") || message.contains("open inside"), "{message}")
+                    assert!(
+                        message.contains("limit") || message.contains("open inside"),
+                        "{message}"
+                    )
                 }
                 Err(other) => panic!("{other}"),
             }
             let v = e.eval::<f64>(&[0.1, 1.5, 0.0]);
-            let dual = e.eval(&[Dual2_64::from(0.1), Dual2_64::new(1.5, 1.0, 0.0), Dual2_64::from(0.0)]);
+            let dual = e.eval(&[
+                Dual2_64::from(0.1),
+                Dual2_64::new(1.5, 1.0, 0.0),
+                Dual2_64::from(0.0),
+            ]);
             if let (Ok(v), Ok(dv)) = (&v, &dual) {
                 assert_eq!(v.to_bits(), dv.re.to_bits(), "{}", &ok[..20]);
             }
@@ -534,7 +544,8 @@ fn nesting_is_bounded_at_the_limit() {
             assert!(
                 matches!(
                     r,
-                    Ok(_) | Err(LagrangeError::SingularMassMatrix { .. })
+                    Ok(_)
+                        | Err(LagrangeError::SingularMassMatrix { .. })
                         | Err(LagrangeError::Eval(_))
                         | Err(LagrangeError::NotFinite { .. })
                 ),
@@ -564,7 +575,10 @@ fn length_is_bounded() {
     let at_limit = format!("{}x", "x+".repeat((MAX_SOURCE_CHARS - 1) / 2));
     assert_eq!(at_limit.len(), MAX_SOURCE_CHARS - 1);
     let e = parse(&at_limit, &names).unwrap_err();
-    assert!(e.to_string().contains("deeper than the limit of 1000"), "{e}");
+    assert!(
+        e.to_string().contains("deeper than the limit of 1000"),
+        "{e}"
+    );
     let spaced = format!("x_dot{}", " ".repeat(MAX_SOURCE_CHARS - 5));
     assert!(parse(&spaced, &names).is_ok());
     let e = parse(&format!("{spaced} "), &names).unwrap_err();
@@ -592,13 +606,20 @@ fn large_integer_powers_are_exact() {
             let a = accelerations(&sys, 0.0, &[0.3], &[v]).unwrap()[0];
             let want = f / v.powi((n - 2) as i32);
             let tol = 1e-12 + n as f64 * f64::EPSILON;
-            assert!(close(a, want, tol) && a.signum() == want.signum(), "n = {n}, v = {v}: {a} vs {want}");
+            assert!(
+                close(a, want, tol) && a.signum() == want.signum(),
+                "n = {n}, v = {v}: {a} vs {want}"
+            );
         }
     }
     // an exponent whose power overflows is an error naming it, not a wrong answer
     let sys = ExprSystem::new(&["x".to_string()], "x_dot^46342 + x_dot^2", None, &[]).unwrap();
     let e = accelerations(&sys, 0.0, &[0.0], &[2.0]).unwrap_err();
-    assert!(e.to_string().contains("the power is not finite (inf) at column 6"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("the power is not finite (inf) at column 6"),
+        "{e}"
+    );
 }
 
 /// Non-finite values: a literal that overflows is a parse error at its column; a value
@@ -612,13 +633,18 @@ fn non_finite_values_are_named() {
     assert_eq!(
         e,
         ExprError::Parse {
-            message: "number '1e999' is not finite in f64 (magnitudes up to 1.7976931348623157e308)".into(),
+            message:
+                "number '1e999' is not finite in f64 (magnitudes up to 1.7976931348623157e308)"
+                    .into(),
             column: 11,
         }
     );
     let long = format!("1{}", "0".repeat(400));
     let e = parse(&long, &names).unwrap_err().to_string();
-    assert!(e.contains("'100000000000000000000000…'") && e.len() < 120, "{e}");
+    assert!(
+        e.contains("'100000000000000000000000…'") && e.len() < 120,
+        "{e}"
+    );
     let sys = ExprSystem::new(&["x".to_string()], "x_dot^2 + exp(1000*x)", None, &[]).unwrap();
     assert!(accelerations(&sys, 0.0, &[0.0], &[1.0]).is_ok());
     let e = accelerations(&sys, 0.0, &[1.0], &[2.0]).unwrap_err();
@@ -629,11 +655,17 @@ fn non_finite_values_are_named() {
     // L = x_dot^2 + sqrt(x_dot^2): finite value at rest, no derivative there
     let sys = ExprSystem::new(&["x".to_string()], "x_dot^2 + sqrt(x_dot^2)", None, &[]).unwrap();
     let e = accelerations(&sys, 0.0, &[0.0], &[0.0]).unwrap_err();
-    let LagrangeError::NotFinite { quantity, t, .. } = &e else { panic!("{e:?}") };
+    let LagrangeError::NotFinite { quantity, t, .. } = &e else {
+        panic!("{e:?}")
+    };
     assert!(quantity.starts_with("∂") && *t == 0.0, "{e}");
     // a non-finite state is named as such
     let e = accelerations(&sys, 0.0, &[f64::NAN], &[1.0]).unwrap_err();
-    assert!(e.to_string().starts_with("the state's x is not finite (NaN)"), "{e}");
+    assert!(
+        e.to_string()
+            .starts_with("the state's x is not finite (NaN)"),
+        "{e}"
+    );
 }
 
 /// The final state is the last sample, at t_end whether or not it is a multiple of the
@@ -642,15 +674,29 @@ fn non_finite_values_are_named() {
 fn the_last_sample_is_at_the_end() {
     let sys = ExprSystem::new(&["x".to_string()], "0.5*x_dot^2", None, &[]).unwrap();
     // (t_end, step, expected sample count: the grid before t_end, then t_end)
-    for (t_end, dt, count) in [(0.05, 0.01, 6), (0.05, 0.02, 4), (0.3, 0.1, 4), (1.0, 0.3, 5), (0.07, 0.01, 8)] {
-        let settings = RunSettings { t_end, sample_dt: dt, integrator: Settings::default() };
+    for (t_end, dt, count) in [
+        (0.05, 0.01, 6),
+        (0.05, 0.02, 4),
+        (0.3, 0.1, 4),
+        (1.0, 0.3, 5),
+        (0.07, 0.01, 8),
+    ] {
+        let settings = RunSettings {
+            t_end,
+            sample_dt: dt,
+            integrator: Settings::default(),
+        };
         let tr = simulate(&sys, &[0.0], &[2.0], settings, None).unwrap();
         assert_eq!(tr.samples.len(), count, "{t_end} / {dt}");
         assert_eq!(tr.samples.last(), Some(&tr.last));
         assert_eq!(tr.last.t, t_end);
         for (i, s) in tr.samples.iter().enumerate() {
             let want_t = if i + 1 == count { t_end } else { i as f64 * dt };
-            assert!((s.t - want_t).abs() < 1e-15, "{t_end}/{dt}: sample {i} at {}", s.t);
+            assert!(
+                (s.t - want_t).abs() < 1e-15,
+                "{t_end}/{dt}: sample {i} at {}",
+                s.t
+            );
             assert!(close(s.q[0], 2.0 * s.t, 1e-12));
         }
     }

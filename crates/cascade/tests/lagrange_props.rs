@@ -18,7 +18,11 @@ fn tree() -> impl Strategy<Value = String> {
     ];
     leaf.prop_recursive(6, 48, 2, |inner| {
         prop_oneof![
-            (inner.clone(), prop_oneof![Just('+'), Just('-'), Just('*'), Just('/')], inner.clone())
+            (
+                inner.clone(),
+                prop_oneof![Just('+'), Just('-'), Just('*'), Just('/')],
+                inner.clone()
+            )
                 .prop_map(|(a, o, b)| format!("({a} {o} {b})")),
             inner.clone().prop_map(|a| format!("-{a}")),
             (
@@ -35,7 +39,10 @@ fn tree() -> impl Strategy<Value = String> {
             )
                 .prop_map(|(f, a)| format!("{f}({a})")),
             (inner.clone(), -3i32..6).prop_map(|(a, n)| format!("({a})^{n}")),
-            (inner.clone(), prop_oneof![Just("0.5"), Just("1.5"), Just("2.5")])
+            (
+                inner.clone(),
+                prop_oneof![Just("0.5"), Just("1.5"), Just("2.5")]
+            )
                 .prop_map(|(a, n)| format!("({a})^{n}")),
             (inner.clone(), inner).prop_map(|(a, b)| format!("abs({a})^({b})")),
         ]

@@ -252,7 +252,9 @@ pub fn derive<S: System>(sys: &S, t: f64, q: &[f64], qd: &[f64]) -> Result<Deriv
     let checks = [
         first_non_finite([l], |_| "the Lagrangian L".into()),
         first_non_finite(dl_dq.iter().copied(), |i| format!("∂L/∂{}", z_name(i))),
-        first_non_finite(momenta.iter().copied(), |i| format!("∂L/∂{}", z_name(n + i))),
+        first_non_finite(momenta.iter().copied(), |i| {
+            format!("∂L/∂{}", z_name(n + i))
+        }),
         // column-major: entry k is row k % n, column k / n
         first_non_finite(mass.iter().copied(), |k| {
             format!("∂²L/∂{}∂{}", z_name(n + k % n), z_name(n + k / n))

@@ -93,7 +93,10 @@ fn round_trip(e: &Expr, names: &[String]) -> Result<(), String> {
             for s in STATES {
                 let (a, b) = (e.eval::<f64>(&vars(s)), again.eval::<f64>(&vars(s)));
                 if !same(&a, &b) {
-                    return Err(format!("{} reparsed evaluates {b:?}, not {a:?}", cut(&shown)));
+                    return Err(format!(
+                        "{} reparsed evaluates {b:?}, not {a:?}",
+                        cut(&shown)
+                    ));
                 }
             }
             Ok(())
@@ -103,7 +106,10 @@ fn round_trip(e: &Expr, names: &[String]) -> Result<(), String> {
         {
             Ok(())
         }
-        Err(err) => Err(format!("printed form {} does not parse: {err}", cut(&shown))),
+        Err(err) => Err(format!(
+            "printed form {} does not parse: {err}",
+            cut(&shown)
+        )),
     }
 }
 
@@ -133,7 +139,11 @@ fn size(e: &Expr) -> Option<(usize, f64)> {
         }
         match e {
             Expr::Num(v) => {
-                acc.1 += if *v == 0.0 { 0.0 } else { v.abs().log10().abs() };
+                acc.1 += if *v == 0.0 {
+                    0.0
+                } else {
+                    v.abs().log10().abs()
+                };
                 true
             }
             Expr::Var(..) => true,
@@ -217,7 +227,9 @@ fn fd_check(
     if !d.is_finite() || d.abs() > 1e6 {
         return Ok(());
     }
-    let big = [f0, fp, fm, fp2, fm2].iter().fold(0.0f64, |m, y| m.max(y.abs()));
+    let big = [f0, fp, fm, fp2, fm2]
+        .iter()
+        .fold(0.0f64, |m, y| m.max(y.abs()));
     let noise = 1e-12 * (1.0 + big) / h;
     let (fwd, bwd) = ((fp - f0) / h, (f0 - fm) / h);
     let (c1, c2) = ((fp - fm) / (2.0 * h), (fp2 - fm2) / h);
@@ -249,14 +261,20 @@ fn check_engine(src: &str, e: &Expr) -> Result<(), String> {
         match (derive(&sys, s[2], &s[..1], &s[1..2]), tree) {
             (Ok(d), Ok(t)) => {
                 if d.lagrangian.to_bits() != t.re.to_bits() {
-                    return Err(format!("engine L {} vs tree {} at {s:?}", d.lagrangian, t.re));
+                    return Err(format!(
+                        "engine L {} vs tree {} at {s:?}",
+                        d.lagrangian, t.re
+                    ));
                 }
                 if !d.accelerations.iter().all(|a| a.is_finite()) {
                     return Err(format!("non-finite acceleration accepted at {s:?}"));
                 }
             }
             (Ok(d), Err(err)) => {
-                return Err(format!("engine gives L = {} where the tree fails: {err}", d.lagrangian))
+                return Err(format!(
+                    "engine gives L = {} where the tree fails: {err}",
+                    d.lagrangian
+                ))
             }
             (Err(_), _) => {}
         }
