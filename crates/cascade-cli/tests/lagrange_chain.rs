@@ -92,7 +92,12 @@ fn twenty_link_chain_conserves_energy() {
         )
     };
     let samples = v["trajectory"].as_array().unwrap();
-    assert_eq!(samples.len(), 40, "samples at 0, 0.25, ..., 9.75 s");
+    assert_eq!(
+        samples.len(),
+        41,
+        "samples at 0, 0.25, ..., 9.75 s and the final 10 s"
+    );
+    assert_eq!(samples[40], v["final"]);
     let (t0, q0, qd0) = state(&samples[0]);
     assert_eq!(t0, 0.0);
     assert!((q0[0] - 0.3).abs() < 1e-15 && qd0.iter().all(|&w| w == 0.0));

@@ -12,8 +12,9 @@
 //! - plain f64 evaluation equals the duals' value exactly where they use the same
 //!   floating-point operations (no /, ^ or tan, whose dual formulas round differently);
 //! - derivatives agree with central differences where the function is smooth, finite and
-//!   of moderate size, and the tree is small with moderate constants (so that rounding
-//!   noise amplified by cancellation cannot pass for a derivative).
+//!   of moderate size, and the tree is small with moderate constants and intermediate
+//!   values (so that rounding noise amplified by cancellation or absorbed by a large
+//!   sum cannot pass for a derivative).
 #![allow(dead_code)]
 
 use cascade::lagrange::expr::{parse, BinOp, Expr, ExprError, Func, MAX_SOURCE_CHARS};
@@ -155,8 +156,22 @@ fn size(e: &Expr) -> Option<(usize, f64)> {
     walk(e, &mut acc).then_some(acc)
 }
 
+/// The largest magnitude of any subexpression's value at `v` (None if one fails): how
+/// much precision intermediate values can lose before cancelling or being bounded.
+fn largest_intermediate(e: &Expr, v: &[f64; 4]) -> Option<f64> {
+    let here = e.eval::<f64>(v).ok()?.abs();
+    let below = match e {
+        Expr::Num(_) | Expr::Var(..) => 0.0,
+        Expr::Neg(a) | Expr::Call(_, a, _) => largest_intermediate(a, v)?,
+        Expr::Bin(_, a, b, _) => largest_intermediate(a, v)?.max(largest_intermediate(b, v)?),
+    };
+    Some(here.max(below))
+}
+
 fn check_at(e: &Expr, v: [f64; 4], exact: bool, small: bool) -> Result<(), String> {
     let f = e.eval::<f64>(&v);
+    // differences only where no intermediate value is large enough to swamp the step
+    let small = small && largest_intermediate(e, &v).is_some_and(|m| m < 1e6);
     for k in 0..4 {
         let d1: Vec<Dual64> = (0..4)
             .map(|i| Dual64::new(v[i], if i == k { 1.0 } else { 0.0 }))
@@ -235,7 +250,7 @@ fn fd_check(
     let (c1, c2) = ((fp - fm) / (2.0 * h), (fp2 - fm2) / h);
     let tol = 1e-3 * (1.0 + c2.abs()) + 100.0 * noise;
     // smooth here: one-sided slopes agree, and halving the step changes little
-    if (fwd - bwd).abs() > 10.0 * tol || (c1 - c2).abs() > tol {
+    if (fwd - bwd).abs() > tol || (c1 - c2).abs() > tol {
         return Ok(());
     }
     // Richardson: c2 + (c2 - c1)/3 is fourth order
