@@ -261,7 +261,7 @@ fn valid_siteswap_from_text() {
         3
     );
     match ValidSiteswap::parse("432").unwrap_err() {
-        PatternError::Invalid { pattern, source } => {
+        PatternError::Invalid { pattern, source, .. } => {
             assert_eq!(pattern, "432");
             assert!(matches!(source, InvalidSiteswap::Collision { beat: 1, .. }));
         }

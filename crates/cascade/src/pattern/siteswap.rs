@@ -9,6 +9,15 @@
 //!   `([44],[22])`; a trailing `*` repeats the pattern with the hands swapped:
 //!   `(4,2x)*` = `(4,2x)(2x,4)`.
 //!
+//! A pattern has at most [`MAX_PATTERN_CHARS`] characters (white space counted), which
+//! keeps every analysis below a few milliseconds; a longer one is a
+//! [`ParseErrorKind::TooLong`].
+//!
+//! States are written one character per landing beat: the number of balls landing
+//! there, `0`-`9` then `a`-`z` (10-35) as for throws, and a bracketed decimal from 36
+//! on (`{36}`), so a state says every count exactly: `[{40 z's}]` has the state `{40}`
+//! repeated 35 times.
+//!
 //! A throw of value v made at beat t lands at beat t + v; asynchronously it lands in hand
 //! (h + v) mod 2, synchronously in the same hand unless it is an `x` throw. A pattern is
 //! valid when, at every beat and hand, as many balls land as are thrown (a 0 throws
@@ -117,6 +126,34 @@ pub enum ParseErrorKind {
     /// A `,` outside a pair.
     #[error("',' only separates the two hands inside '( , )'")]
     StrayComma,
+    /// More than [`MAX_PATTERN_CHARS`] characters (the position is the first one over).
+    #[error("the pattern is longer than {0} characters (the limit)")]
+    TooLong(usize),
+}
+
+/// Most characters a pattern may have (white space counted): the analysis of the
+/// longest pattern takes well under a second.
+pub const MAX_PATTERN_CHARS: usize = 20_000;
+
+/// The text quoted whole when it is short, else a window of about 40 characters around
+/// the 1-based character `position` with the text's length, so that no message echoes
+/// a huge pattern: `'...9999)9999...' (100000 characters)`.
+pub fn quote_at(text: &str, position: usize) -> String {
+    const SHORT: usize = 60;
+    const HALF: usize = 20;
+    let n = text.chars().count();
+    if n <= SHORT {
+        return format!("'{text}'");
+    }
+    let at = position.clamp(1, n) - 1;
+    let start = at.saturating_sub(HALF);
+    let end = (at + HALF).min(n);
+    let piece: String = text.chars().skip(start).take(end - start).collect();
+    format!(
+        "'{}{piece}{}' ({n} characters)",
+        if start > 0 { "..." } else { "" },
+        if end < n { "..." } else { "" }
+    )
 }
 
 /// Why a pattern cannot be read: what, and where.
@@ -142,12 +179,11 @@ pub struct Throw {
 impl fmt::Display for Throw {
     /// As written: "5", "b", "4x".
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}{}",
-            digit_char(self.value),
-            if self.cross { "x" } else { "" }
-        )
+        // values read from text are at most 35 (one character); a larger one made in
+        // code is written as a state count is, "{36}"
+        let mut s = String::new();
+        push_count(&mut s, self.value);
+        write!(f, "{s}{}", if self.cross { "x" } else { "" })
     }
 }
 
@@ -166,6 +202,9 @@ pub enum Beat {
 pub struct Siteswap {
     text: String,
     beats: Vec<Beat>,
+    /// 1-based character position where each beat is written (`*`'s mirrored beats
+    /// repeat the positions of the beats they mirror).
+    positions: Vec<usize>,
     synchronous: bool,
 }
 
@@ -299,7 +338,13 @@ impl fmt::Display for InvalidSiteswap {
                 throws,
                 thrown,
             } => {
-                let from: Vec<String> = throws.iter().map(ThrowAt::to_string).collect();
+                // a huge multiplex lists its first few throws and how many more
+                const SHOWN: usize = 6;
+                let mut from: Vec<String> =
+                    throws.iter().take(SHOWN).map(ThrowAt::to_string).collect();
+                if throws.len() > SHOWN {
+                    from.push(format!("{} more", throws.len() - SHOWN));
+                }
                 write!(
                     f,
                     "collision: {} land together on {}, which throws ",
@@ -342,7 +387,7 @@ impl std::error::Error for InvalidSiteswap {}
 #[derive(Clone, Debug, Error, PartialEq, Eq)]
 pub enum PatternError {
     /// The text is not siteswap notation.
-    #[error("cannot read the pattern '{pattern}': {source}")]
+    #[error("cannot read the pattern {}: {source}", quote_at(pattern, source.position))]
     Unreadable {
         /// The text.
         pattern: String,
@@ -350,10 +395,13 @@ pub enum PatternError {
         source: ParseError,
     },
     /// The pattern reads but cannot be juggled.
-    #[error("'{pattern}' is not a valid pattern: {source}")]
+    #[error("{} is not a valid pattern: {source}", quote_at(pattern, *position))]
     Invalid {
         /// The text.
         pattern: String,
+        /// 1-based character position of the beat the reason is about (1 where it is
+        /// about the whole pattern, as a fractional average is).
+        position: usize,
         /// Why.
         source: InvalidSiteswap,
     },
@@ -422,13 +470,19 @@ struct States {
     prime: bool,
 }
 
-/// A throw value or a ball count as one character: 0-9, then a, b, … (as far as
-/// Unicode goes; '?' beyond).
+/// A value below 36 as one character: 0-9, then a-z.
 fn digit_char(v: u32) -> char {
-    if v < 10 {
-        char::from_digit(v, 10).unwrap_or('?')
+    char::from_digit(v, 36).unwrap_or('?')
+}
+
+/// Appends a ball count of a state: `0`-`9`, `a`-`z` (10-35), then `{36}`, `{37}`, …
+fn push_count(out: &mut String, c: u32) {
+    if c < 36 {
+        out.push(digit_char(c));
     } else {
-        char::from_u32('a' as u32 + (v - 10)).unwrap_or('?')
+        out.push('{');
+        out.push_str(&c.to_string());
+        out.push('}');
     }
 }
 
@@ -524,6 +578,13 @@ impl Siteswap {
     /// Parses a pattern.
     pub fn parse(text: &str) -> Result<Siteswap, ParseError> {
         use ParseErrorKind as K;
+        // the limit first, so that a huge text costs no more than the limit to refuse
+        if text.len() > MAX_PATTERN_CHARS && text.chars().nth(MAX_PATTERN_CHARS).is_some() {
+            return Err(ParseError {
+                kind: K::TooLong(MAX_PATTERN_CHARS),
+                position: MAX_PATTERN_CHARS + 1,
+            });
+        }
         let chars: Vec<(usize, char)> = text
             .chars()
             .enumerate()
@@ -539,6 +600,7 @@ impl Siteswap {
             return r.err(K::Empty);
         }
         let mut beats = Vec::new();
+        let mut positions = Vec::new();
         let mut sync = None;
         let mut star = false;
         while let Some(c) = r.peek() {
@@ -551,6 +613,7 @@ impl Siteswap {
                         return r.err(K::PairAfterAsync);
                     }
                     sync = Some(true);
+                    positions.push(r.at());
                     r.bump();
                     let left = parse_throws(&mut r, true)?;
                     match r.peek() {
@@ -581,6 +644,7 @@ impl Siteswap {
                         return r.err(K::AsyncAfterPair);
                     }
                     sync = Some(false);
+                    positions.push(r.at());
                     beats.push(Beat::Async(parse_throws(&mut r, false)?));
                 }
             }
@@ -594,10 +658,12 @@ impl Siteswap {
                 })
                 .collect();
             beats.extend(mirrored);
+            positions.extend_from_within(..);
         }
         Ok(Siteswap {
             text: text.to_string(),
             beats,
+            positions,
             synchronous: sync == Some(true),
         })
     }
@@ -766,6 +832,7 @@ impl Siteswap {
         self.check_landings(&placed)?;
         Ok(ValidSiteswap {
             siteswap: self.clone(),
+            // sum ≤ 35 · MAX_PATTERN_CHARS: it fits
             balls: u32::try_from(sum / period).unwrap_or(u32::MAX),
             placed,
         })
@@ -782,7 +849,8 @@ impl Siteswap {
             if t.value == 0 {
                 continue;
             }
-            thrown[slot(t.beat, t.hand)] += 1;
+            let c = &mut thrown[slot(t.beat, t.hand)];
+            *c = c.saturating_add(1);
             landing[slot(t.land_beat, t.land_hand)].push(t);
         }
         let at = |s: usize| -> (u64, Option<u8>) {
@@ -790,7 +858,7 @@ impl Siteswap {
             (beat, self.synchronous.then_some(hand))
         };
         for s in 0..slots {
-            let arriving = landing[s].len() as u32;
+            let arriving = u32::try_from(landing[s].len()).unwrap_or(u32::MAX);
             if arriving > thrown[s] && arriving >= 2 {
                 let (beat, hand) = at(s);
                 return Err(InvalidSiteswap::Collision {
@@ -810,7 +878,7 @@ impl Siteswap {
             }
         }
         for s in 0..slots {
-            let arriving = landing[s].len() as u32;
+            let arriving = u32::try_from(landing[s].len()).unwrap_or(u32::MAX);
             if arriving != thrown[s] {
                 let (beat, hand) = at(s);
                 return Err(if arriving < thrown[s] {
@@ -844,7 +912,7 @@ impl Siteswap {
                 let (sum, period) = (self.throw_sum(), self.period());
                 let balls = match e {
                     InvalidSiteswap::OddSynchronousThrow { .. } => None,
-                    _ => (sum % period == 0).then(|| (sum / period) as u32),
+                    _ => (sum % period == 0).then(|| u32::try_from(sum / period).unwrap_or(u32::MAX)),
                 };
                 Analysis {
                     balls,
@@ -868,17 +936,49 @@ impl Siteswap {
 
     /// The shortest period that repeats the throws (e.g. 2 for "5151").
     pub fn minimal_period(&self) -> u64 {
-        let n = self.beats.len();
-        for p in 1..=n {
-            if n % p == 0 && (0..n).all(|i| self.beats[i] == self.beats[i % p]) {
-                return if self.synchronous {
-                    2 * p as u64
-                } else {
-                    p as u64
-                };
+        // the shortest period p of the sequence is n - (longest proper border), found
+        // with the Knuth-Morris-Pratt failure function in O(n); it repeats the whole
+        // pattern when it divides n
+        let b = &self.beats;
+        let n = b.len();
+        let mut fail = vec![0usize; n];
+        let mut k = 0;
+        for i in 1..n {
+            while k > 0 && b[i] != b[k] {
+                k = fail[k - 1];
             }
+            if b[i] == b[k] {
+                k += 1;
+            }
+            fail[i] = k;
         }
-        self.period()
+        let p = match n {
+            0 => 0,
+            _ if n % (n - fail[n - 1]) == 0 => n - fail[n - 1],
+            _ => n,
+        };
+        if self.synchronous {
+            2 * p as u64
+        } else {
+            p as u64
+        }
+    }
+
+    /// The 1-based character position of the beat a reason is about (1 for a reason
+    /// about the whole pattern).
+    pub fn position_of(&self, e: &InvalidSiteswap) -> usize {
+        let at = |i: usize| self.positions.get(i).copied().unwrap_or(1);
+        let beat_index = |beat: u64| {
+            let k = usize::try_from(beat).unwrap_or(usize::MAX);
+            at(if self.synchronous { k / 2 } else { k })
+        };
+        match e {
+            InvalidSiteswap::OddSynchronousThrow { pair, .. } => at(*pair),
+            InvalidSiteswap::FractionalAverage { .. } => 1,
+            InvalidSiteswap::Collision { beat, .. }
+            | InvalidSiteswap::TooFewLandings { beat, .. }
+            | InvalidSiteswap::TooManyLandings { beat, .. } => beat_index(*beat),
+        }
     }
 }
 
@@ -898,6 +998,7 @@ impl ValidSiteswap {
         })?;
         ss.validate().map_err(|source| PatternError::Invalid {
             pattern: text.to_string(),
+            position: ss.position_of(&source),
             source,
         })
     }
@@ -1005,84 +1106,78 @@ impl ValidSiteswap {
 
     /// States at each throwing beat of one period: what lands at offsets 0, 1, 2, …
     /// from throws made before that beat (the periodic pattern extended backwards).
+    ///
+    /// A throw lands at most h = the largest throw beats later, so the state at beat t
+    /// depends only on the throws of the h beats before it: O(h) beats per state, each
+    /// throw looked at h times in all.
     fn state_summary(&self) -> States {
         let ss = &self.siteswap;
         let placed = &self.placed;
-        let balls = self.balls;
-        let hp = ss.hand_period();
-        let h = ss.max_throw().max(1) as u64;
-        let period = ss.period();
+        let balls = usize::try_from(self.balls).unwrap_or(usize::MAX);
+        let hp = usize::try_from(ss.hand_period()).unwrap_or(usize::MAX);
+        let h = ss.max_throw().max(1) as usize;
+        let period = usize::try_from(ss.period()).unwrap_or(usize::MAX);
         let step = if ss.synchronous { 2 } else { 1 };
-        // throws by absolute beat over enough repetitions before
-        let reps = h / hp + 2;
-        let mut states = Vec::new();
-        for t in (0..period).step_by(step as usize) {
-            let now = reps * hp + t;
-            // counts[hand][offset]
-            let mut counts = vec![vec![0u32; h as usize]; 2];
-            for rep in 0..=reps {
-                for p in placed {
-                    let beat = rep * hp + p.beat;
-                    if p.value == 0 || beat >= now {
-                        continue;
-                    }
-                    let land = beat + p.value as u64;
-                    if land >= now && land < now + h {
-                        counts[p.land_hand as usize][(land - now) as usize] += 1;
+        // the throws made at beat s of the hand period: placed[starts[s]..starts[s + 1]]
+        // (placed_throws are in time order)
+        let mut starts = vec![0usize; hp + 1];
+        for p in placed {
+            starts[p.beat as usize + 1] += 1;
+        }
+        for s in 0..hp {
+            starts[s + 1] += starts[s];
+        }
+        // a multiple of the hand period at least h, so t + wrap - back is never negative
+        let wrap = hp * (h / hp + 1);
+        // counts[offset][hand]
+        let mut counts = vec![[0u32; 2]; h];
+        let mut texts = Vec::with_capacity(period / step);
+        for t in (0..period).step_by(step) {
+            counts.iter_mut().for_each(|c| *c = [0, 0]);
+            for back in 1..=h {
+                let s = (t + wrap - back) % hp;
+                for p in &placed[starts[s]..starts[s + 1]] {
+                    // thrown at t - back, lands at t - back + value: offset value - back
+                    if let Some(offset) = (p.value as usize).checked_sub(back) {
+                        let c = &mut counts[offset][p.land_hand as usize];
+                        *c = c.saturating_add(1);
                     }
                 }
             }
-            states.push(counts);
-        }
-        let fmt_row = |row: &[u32]| -> String { row.iter().map(|&c| digit_char(c)).collect() };
-        let as_text = |counts: &Vec<Vec<u32>>| -> String {
+            let mut text = String::with_capacity(h + 3);
             if ss.synchronous {
                 // only even offsets carry landings in sync patterns
-                let l: Vec<u32> = counts[0].iter().step_by(2).copied().collect();
-                let r: Vec<u32> = counts[1].iter().step_by(2).copied().collect();
-                format!("({},{})", fmt_row(&l), fmt_row(&r))
+                text.push('(');
+                counts.iter().step_by(2).for_each(|c| push_count(&mut text, c[0]));
+                text.push(',');
+                counts.iter().step_by(2).for_each(|c| push_count(&mut text, c[1]));
+                text.push(')');
             } else {
-                let merged: Vec<u32> = (0..h as usize)
-                    .map(|i| counts[0][i] + counts[1][i])
-                    .collect();
-                fmt_row(&merged)
+                counts
+                    .iter()
+                    .for_each(|c| push_count(&mut text, c[0].saturating_add(c[1])));
             }
-        };
-        let texts: Vec<String> = states.iter().map(as_text).collect();
+            texts.push(text);
+        }
         // The ground state: the balls land as early as possible, one per slot (async:
         // b ones; sync: the hands alternate). A multiplex pattern can only match it when
         // b fits in the state's width.
-        let ground = if ss.synchronous {
-            let width = (h as usize).div_ceil(2).max((balls as usize).div_ceil(2));
-            let mut l = vec![0u32; width];
-            let mut r = vec![0u32; width];
-            for i in 0..balls as usize {
-                if i % 2 == 0 {
-                    l[i / 2] = 1;
-                } else {
-                    r[i / 2] = 1;
-                }
-            }
-            format!("({},{})", fmt_row(&l), fmt_row(&r))
+        let row = |ones: usize, width: usize| -> String {
+            let mut r = "1".repeat(ones);
+            r.push_str(&"0".repeat(width.saturating_sub(ones)));
+            r
+        };
+        let (ground, swapped) = if ss.synchronous {
+            let width = h.div_ceil(2).max(balls.div_ceil(2));
+            let (l, r) = (row(balls.div_ceil(2), width), row(balls / 2, width));
+            (format!("({l},{r})"), format!("({r},{l})"))
         } else {
-            let mut g = vec![0u32; (h as usize).max(balls as usize)];
-            for x in g.iter_mut().take(balls as usize) {
-                *x = 1;
-            }
-            fmt_row(&g)
+            let g = row(balls, h.max(balls));
+            (g.clone(), g)
         };
-        // For sync, the ground state may also have the hands swapped.
-        let swapped = |s: &str| -> String {
-            s.trim_matches(|c| c == '(' || c == ')')
-                .split_once(',')
-                .map(|(a, b)| format!("({b},{a})"))
-                .unwrap_or_default()
-        };
-        let ground_state = texts
-            .iter()
-            .any(|s| *s == ground || (ss.synchronous && *s == swapped(&ground)));
-        let mut seen = std::collections::BTreeSet::new();
-        let prime = texts.iter().all(|s| seen.insert(s.clone()));
+        let ground_state = texts.iter().any(|s| *s == ground || *s == swapped);
+        let mut seen = std::collections::HashSet::with_capacity(texts.len());
+        let prime = texts.iter().all(|s| seen.insert(s.as_str()));
         States {
             texts,
             ground,
@@ -1094,7 +1189,7 @@ impl ValidSiteswap {
     /// Orbits: connected sets of throws, linking each throw to the throws made from the
     /// slot where it lands. The slot is the beat mod the period for asynchronous patterns
     /// (the permutation i ↦ (i + t_i) mod p, hands do not matter), and (beat, hand) for
-    /// synchronous ones.
+    /// synchronous ones. Union-find over the throws: near-linear.
     pub fn orbits(&self) -> Vec<Orbit> {
         let ss = &self.siteswap;
         let period = ss.period();
@@ -1103,11 +1198,12 @@ impl ValidSiteswap {
             .iter()
             .filter(|t| t.beat < period && t.value != 0)
             .collect();
-        let key = |beat: u64, hand: u8| -> (u64, u8) {
+        let slot = |beat: u64, hand: u8| -> usize {
+            let b = (beat % period) as usize;
             if ss.synchronous {
-                (beat % period, hand)
+                2 * b + hand as usize
             } else {
-                (beat % period, 0)
+                2 * b
             }
         };
         let n = first.len();
@@ -1120,28 +1216,45 @@ impl ValidSiteswap {
             }
             i
         }
-        for i in 0..n {
-            let land = key(first[i].land_beat, first[i].land_hand);
-            for (j, u) in first.iter().enumerate() {
-                if key(u.beat, u.hand) == land {
-                    let (a, b) = (find(&mut parent, i), find(&mut parent, j));
-                    parent[a] = b;
-                }
+        fn union(p: &mut [usize], i: usize, j: usize) {
+            let (a, b) = (find(p, i), find(p, j));
+            p[a] = b;
+        }
+        // the throws made from one slot are linked to every throw landing there, so to
+        // each other: link them to the slot's first throw, then each landing to that
+        const NONE: usize = usize::MAX;
+        let mut from = vec![NONE; 2 * period as usize];
+        for (i, t) in first.iter().enumerate() {
+            let s = slot(t.beat, t.hand);
+            match from[s] {
+                NONE => from[s] = i,
+                j => union(&mut parent, i, j),
             }
         }
-        let mut groups: Vec<(usize, Vec<usize>)> = Vec::new();
+        for (i, t) in first.iter().enumerate() {
+            let j = from[slot(t.land_beat, t.land_hand)];
+            if j != NONE {
+                union(&mut parent, i, j);
+            }
+        }
+        // groups in order of their first throw, members in pattern order
+        let mut group_of = std::collections::HashMap::new();
+        let mut groups: Vec<Vec<usize>> = Vec::new();
         for i in 0..n {
             let root = find(&mut parent, i);
-            match groups.iter_mut().find(|(r, _)| *r == root) {
-                Some((_, v)) => v.push(i),
-                None => groups.push((root, vec![i])),
-            }
+            let g = *group_of.entry(root).or_insert_with(|| {
+                groups.push(Vec::new());
+                groups.len() - 1
+            });
+            groups[g].push(i);
         }
         groups
             .into_iter()
-            .map(|(_, members)| Orbit {
-                balls: (members.iter().map(|&i| first[i].value as u64).sum::<u64>() / period)
-                    as u32,
+            .map(|members| Orbit {
+                balls: u32::try_from(
+                    members.iter().map(|&i| first[i].value as u64).sum::<u64>() / period,
+                )
+                .unwrap_or(u32::MAX),
                 beats: members.iter().map(|&i| first[i].beat).collect(),
                 throws: members.iter().map(|&i| ss.throw_label(first[i])).collect(),
             })
