@@ -199,9 +199,9 @@ params! {
     /// The horizontal distance from the throw to the catch.
     CatchDistance => "catch distance", "m", Range::at_least(0.0);
     /// Distance between the hands' throw points.
-    HandSeparation => "hand separation", "m", Range::at_least(0.0);
+    HandSeparation => "hand separation", "m", Range::new(0.0, true, 10.0, true);
     /// How far outside its throw point a hand catches.
-    CatchOffset => "catch offset", "m", Range::at_least(0.0);
+    CatchOffset => "catch offset", "m", Range::new(0.0, true, 10.0, true);
     /// Motor noise: σ of the release time.
     SigmaTime => "σ of the release time", "s", Range::at_least(0.0);
     /// Motor noise: σ of the launch speed.
@@ -248,10 +248,22 @@ params! {
     /// Number of hand periods to simulate.
     Periods => "periods", "", Range::new(0.0, false, 1e5, true);
     /// Depth of the scoop a hand carries a ball through.
-    ScoopDepth => "scoop depth", "m", Range::at_least(0.0);
+    ScoopDepth => "scoop depth", "m", Range::new(0.0, true, 10.0, true);
     /// Length of a simulated time window.
     Duration => "duration", "s", Range::above(0.0);
 }
+
+/// The beat of a juggled pattern (`pattern::juggle::Timing`), narrower than
+/// [`Param::Beat`]'s: with at most 35 beats per throw and [`PATTERN_GRAVITY`], every
+/// launch, apex and path of the pattern is finite.
+pub const PATTERN_BEAT: Range = Range::new(1e-3, true, 10.0, true).because("a juggled pattern");
+/// Gravity for a juggled pattern (`pattern::juggle::Juggle`), narrower than
+/// [`Param::Gravity`]'s (about 1000 g at most).
+pub const PATTERN_GRAVITY: Range =
+    Range::new(0.0, false, 1e4, true).because("a juggled pattern");
+/// The shortest flight of a juggled pattern's throw, s: it bounds the dwell, and the
+/// launch speed by the hands' distance over it.
+pub const PATTERN_MIN_FLIGHT_S: f64 = 1e-3;
 
 impl Param {
     /// `v` if it lies in this parameter's range, else the error naming it.

@@ -236,10 +236,12 @@ fn bad_parameters_are_errors() {
         quad(),
     )
     .unwrap_err();
+    // the 1 of 531 flies 0.25 - 2·0.65·0.25 < 0 s: the dwell ratio, as given, must keep
+    // it in the air at least 1 ms, r ≤ (0.25 - 0.001)/(2·0.25) = 0.498
     match e {
-        JuggleError::DwellTooLong { value, dwell_s, .. } => {
-            assert_eq!(value, 1);
-            assert!((dwell_s - 0.325).abs() < 1e-15);
+        JuggleError::Param(p) => {
+            assert_eq!((p.parameter, p.value), (Param::DwellRatio, 0.65));
+            assert!((p.range.max - 0.498).abs() < 1e-15, "{}", p.range.max);
         }
         e => panic!("{e}"),
     }

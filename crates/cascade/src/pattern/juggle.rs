@@ -49,7 +49,7 @@
 use super::siteswap::ValidSiteswap;
 use crate::design::{launch_for_time_and_distance, DesignError};
 use crate::flight::{FlightModel, Ideal, Launch, Model};
-use crate::param::{Param, ParamError, Range};
+use crate::param::{Param, ParamError, Range, PATTERN_BEAT, PATTERN_GRAVITY, PATTERN_MIN_FLIGHT_S};
 use serde::Serialize;
 use std::io::Write;
 use thiserror::Error;
@@ -60,20 +60,6 @@ pub enum JuggleError {
     /// A parameter is out of range.
     #[error("{0}")]
     Param(#[from] ParamError),
-    /// A throw's flight time is not positive with this dwell.
-    #[error("a {value} throw lasts {value}·{beat_s} s = {span_s} s, not longer than the dwell {dwell_s} s: lower the dwell below {span_s} s (dwell ratio below {max_ratio})")]
-    DwellTooLong {
-        /// Throw value.
-        value: u32,
-        /// Beat, s.
-        beat_s: f64,
-        /// value·beat, s.
-        span_s: f64,
-        /// Dwell, s.
-        dwell_s: f64,
-        /// Largest dwell ratio that works.
-        max_ratio: f64,
-    },
     /// No launch reaches a throw's catch point (or the model cannot fly it).
     #[error("throw {value} from hand {hand}: {source}")]
     Design {
@@ -83,6 +69,20 @@ pub enum JuggleError {
         hand: u8,
         /// The design failure.
         source: DesignError,
+    },
+    /// A flight model gave a launch or flight that is not finite.
+    #[error("throw {value} from hand {hand}: the {model} model gives no finite launch for a flight of {flight_time_s} s over {distance_m} m")]
+    NotFinite {
+        /// Throw value.
+        value: u32,
+        /// Throwing hand.
+        hand: u8,
+        /// The model's name.
+        model: &'static str,
+        /// Flight time, s.
+        flight_time_s: f64,
+        /// Distance, m.
+        distance_m: f64,
     },
     /// A report's periods and sample step ask for more than
     /// [`MAX_SAMPLES`](super::report::MAX_SAMPLES) samples.
@@ -104,20 +104,23 @@ pub enum Dwell {
     Ratio(f64),
 }
 
-/// Beat and dwell, validated: b > 0, 0 ≤ D < 2b.
+/// Beat and dwell, validated: b in [`PATTERN_BEAT`], 0 ≤ D < 2b.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Timing {
     beat_s: f64,
     dwell_s: f64,
     vacant_s: f64,
     dwell_ratio: f64,
+    /// Whether the dwell was given as a ratio (errors name what was given).
+    #[serde(skip)]
+    ratio_given: bool,
 }
 
 impl Timing {
-    /// Beat b > 0 s ([`Param::Beat`]) and a dwell: seconds in [0, 2b) ([`Param::Dwell`])
-    /// or a ratio in [0, 1) ([`Param::DwellRatio`]).
+    /// Beat b in [`PATTERN_BEAT`] ([`Param::Beat`]) and a dwell: seconds in [0, 2b)
+    /// ([`Param::Dwell`]) or a ratio in [0, 1) ([`Param::DwellRatio`]).
     pub fn new(beat_s: f64, dwell: Dwell) -> Result<Self, ParamError> {
-        let beat_s = Param::Beat.check(beat_s)?;
+        let beat_s = Param::Beat.check_in(beat_s, PATTERN_BEAT)?;
         let cycle = 2.0 * beat_s;
         let dwell_s = match dwell {
             Dwell::Seconds(d) => {
@@ -130,6 +133,31 @@ impl Timing {
             dwell_s,
             vacant_s: cycle - dwell_s,
             dwell_ratio: dwell_s / cycle,
+            ratio_given: matches!(dwell, Dwell::Ratio(_)),
+        })
+    }
+
+    /// Whether a throw of `value` ≥ 1 beats flies at least [`PATTERN_MIN_FLIGHT_S`];
+    /// if not, the dwell (or dwell ratio, as it was given) is out of the range that lets
+    /// it: D ≤ value·b - F_min.
+    pub fn check_flies(&self, value: u32) -> Result<(), ParamError> {
+        if self.flight_time_s(value) >= PATTERN_MIN_FLIGHT_S {
+            return Ok(());
+        }
+        let max_s = (value as f64 * self.beat_s - PATTERN_MIN_FLIGHT_S).max(0.0);
+        let because = "so that the lowest throw flies at least 1 ms";
+        Err(if self.ratio_given {
+            ParamError {
+                parameter: Param::DwellRatio,
+                value: self.dwell_ratio,
+                range: Range::new(0.0, true, max_s / (2.0 * self.beat_s), true).because(because),
+            }
+        } else {
+            ParamError {
+                parameter: Param::Dwell,
+                value: self.dwell_s,
+                range: Range::new(0.0, true, max_s, true).because(because),
+            }
         })
     }
 
@@ -346,12 +374,17 @@ impl<M: FlightModel> Juggle<M> {
         hands: Hands,
         model: M,
     ) -> Result<Self, JuggleError> {
-        let ideal = Ideal::new(model.gravity_m_s2()).map_err(|e| JuggleError::Design {
+        let g = Param::Gravity.check_in(model.gravity_m_s2(), PATTERN_GRAVITY)?;
+        let ideal = Ideal::new(g).map_err(|e| JuggleError::Design {
             value: 0,
             hand: 0,
             source: e.into(),
         })?;
         let placed = siteswap.placed_throws();
+        // the lowest throw bounds the dwell (every flight at least PATTERN_MIN_FLIGHT_S)
+        if let Some(v) = placed.iter().map(|p| p.value).filter(|&v| v > 0).min() {
+            timing.check_flies(v)?;
+        }
         let mut plans = Vec::with_capacity(placed.len());
         for p in placed {
             if p.value == 0 {
@@ -376,16 +409,6 @@ impl<M: FlightModel> Juggle<M> {
                 continue;
             }
             let f = timing.flight_time_s(p.value);
-            if f <= 0.0 {
-                let span = p.value as f64 * timing.beat_s;
-                return Err(JuggleError::DwellTooLong {
-                    value: p.value,
-                    beat_s: timing.beat_s,
-                    span_s: span,
-                    dwell_s: timing.dwell_s,
-                    max_ratio: span / (2.0 * timing.beat_s),
-                });
-            }
             let dx = hands.catch_x(p.land_hand) - hands.throw_x(p.hand);
             let err = |e| JuggleError::Design {
                 value: p.value,
@@ -413,6 +436,28 @@ impl<M: FlightModel> Juggle<M> {
                 value: p.value,
                 launch: Some(d.launch),
             });
+            let plan = &plans[plans.len() - 1];
+            let finite = [
+                plan.angle_deg,
+                plan.apex_height_m,
+                plan.ideal_angle_deg,
+                plan.ideal_speed_m_s,
+                plan.residual,
+                plan.speed_correction_percent,
+                plan.speed_m_s,
+                plan.angle_correction_deg,
+            ]
+            .iter()
+            .all(|x| x.is_finite());
+            if !finite {
+                return Err(JuggleError::NotFinite {
+                    value: p.value,
+                    hand: p.hand,
+                    model: model.name(),
+                    flight_time_s: f,
+                    distance_m: dx.abs(),
+                });
+            }
         }
         Ok(Self {
             siteswap,
