@@ -160,7 +160,7 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
     }
     let report = report.run().map_err(|e| match e {
         JuggleError::TooManySamples { .. } => {
-            UserError("--periods / --sample-step asks for more than 10 000 000 samples".into())
+            UserError("--periods / --sample-step asks for more than 10 000 000 ball positions (sample times × balls)".into())
         }
         e => named(e, &[(Param::SampleStep, "--sample-step")]),
     })?;

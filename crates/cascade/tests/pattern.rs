@@ -260,14 +260,25 @@ fn bad_parameters_are_errors() {
     assert!(matches!(e, JuggleError::Param(p) if p.parameter == Param::Periods));
     let e = j.report().ball_radius_m(0.0).run().unwrap_err();
     assert!(matches!(e, JuggleError::Param(p) if p.parameter == Param::BallRadius));
-    // 1e5 periods of one hand period (2 beats of 0.25 s) = 5e4 s at 1e-3 s: 5e7 samples
+    // 5000 periods of one hand period (2 beats of 0.25 s) = 2500 s at 1e-4 s: 2.5e7
+    // times × 3 balls, more than 1e7 ball positions
     let e = j
         .report()
-        .periods(1e5)
-        .sample_step_s(1e-3)
+        .periods(5000.0)
+        .sample_step_s(1e-4)
         .run()
         .unwrap_err();
     assert!(matches!(e, JuggleError::TooManySamples { .. }), "{e}");
+    // 1e5 periods of 2 flights each, 3 balls: 6e5 flights × balls for the collision
+    // check, more than 5e4; --periods may go up to 5e4 / (2·3)
+    let e = j.report().periods(1e5).run().unwrap_err();
+    match e {
+        JuggleError::Param(p) => {
+            assert_eq!((p.parameter, p.value), (Param::Periods, 1e5));
+            assert!((p.range.max - 5e4 / 6.0).abs() < 1e-9, "{}", p.range.max);
+        }
+        e => panic!("{e}"),
+    }
 }
 
 /// `Juggle<M>` with a model of one's own plans exactly what `Juggle<Model>` plans with

@@ -85,8 +85,8 @@ pub enum JuggleError {
         distance_m: f64,
     },
     /// A report's periods and sample step ask for more than
-    /// [`MAX_SAMPLES`](super::report::MAX_SAMPLES) samples.
-    #[error("{periods} periods sampled every {sample_step_s} s make more than 10 000 000 samples")]
+    /// [`MAX_SAMPLES`](super::report::MAX_SAMPLES) samples (times × balls).
+    #[error("{periods} periods sampled every {sample_step_s} s make more than 10 000 000 ball positions")]
     TooManySamples {
         /// Hand periods asked for.
         periods: f64,
@@ -386,6 +386,7 @@ impl<M: FlightModel> Juggle<M> {
             timing.check_flies(v)?;
         }
         let mut plans = Vec::with_capacity(placed.len());
+        let mut designed = std::collections::HashMap::new();
         for p in placed {
             if p.value == 0 {
                 plans.push(ThrowPlan {
@@ -415,8 +416,18 @@ impl<M: FlightModel> Juggle<M> {
                 hand: p.hand,
                 source: e,
             };
-            let d = launch_for_time_and_distance(&model, f, dx.abs()).map_err(err)?;
-            let di = launch_for_time_and_distance(&ideal, f, dx.abs()).map_err(err)?;
+            // a launch depends only on the value and the distance (at most 36 · 2 of
+            // them), so each is designed once however long the pattern
+            let key = (p.value, dx.abs().to_bits());
+            let (d, di) = match designed.get(&key) {
+                Some(&pair) => pair,
+                None => {
+                    let d = launch_for_time_and_distance(&model, f, dx.abs()).map_err(err)?;
+                    let di = launch_for_time_and_distance(&ideal, f, dx.abs()).map_err(err)?;
+                    designed.insert(key, (d, di));
+                    (d, di)
+                }
+            };
             plans.push(ThrowPlan {
                 angle_correction_deg: d.launch.angle_deg() - di.launch.angle_deg(),
                 angle_deg: d.launch.angle_deg(),
@@ -532,21 +543,35 @@ impl<M: FlightModel> Juggle<M> {
             std::collections::HashMap::new();
         let mut next_ball = 0u32;
         let mut segs = Vec::new();
-        // flight table per plan: samples for Hermite interpolation
-        let tables: Vec<Option<std::sync::Arc<FlightTable>>> = self
-            .plans
-            .iter()
-            .map(|p| match p.launch {
-                Some(l) => FlightTable::new(&self.model, &l, p.flight_time_s)
-                    .map(|t| Some(std::sync::Arc::new(t)))
-                    .map_err(|e| JuggleError::Design {
-                        value: p.value,
-                        hand: p.hand,
-                        source: e.into(),
-                    }),
-                None => Ok(None),
-            })
-            .collect::<Result<_, _>>()?;
+        // flight table per plan: samples for Hermite interpolation, one per distinct
+        // launch (plans of the same value and distance share it)
+        let mut made: std::collections::HashMap<(u32, u64), std::sync::Arc<FlightTable>> =
+            std::collections::HashMap::new();
+        let mut tables: Vec<Option<std::sync::Arc<FlightTable>>> =
+            Vec::with_capacity(self.plans.len());
+        for p in &self.plans {
+            let Some(l) = p.launch else {
+                tables.push(None);
+                continue;
+            };
+            let key = (p.value, p.distance_m.abs().to_bits());
+            let table = match made.get(&key) {
+                Some(t) => t.clone(),
+                None => {
+                    let t = FlightTable::new(&self.model, &l, p.flight_time_s).map_err(|e| {
+                        JuggleError::Design {
+                            value: p.value,
+                            hand: p.hand,
+                            source: e.into(),
+                        }
+                    })?;
+                    let t = std::sync::Arc::new(t);
+                    made.insert(key, t.clone());
+                    t
+                }
+            };
+            tables.push(Some(table));
+        }
         for rep in 0..(reps_before + reps_after) {
             let base = first_beat + (rep * hp) as i64;
             for (i, p) in placed.iter().enumerate() {
@@ -737,9 +762,10 @@ impl Simulation {
     /// Samples of every ball at t = 0, dt, 2dt, … ≤ duration, in time then ball order.
     pub fn samples(&self) -> Vec<BallSample> {
         let mut out = Vec::new();
-        for t in self.sample_times() {
-            self.samples_at(t, &mut out);
-        }
+        let _ = self.sweep(|here| {
+            out.extend_from_slice(here);
+            Ok::<(), std::convert::Infallible>(())
+        });
         out
     }
 
@@ -749,13 +775,24 @@ impl Simulation {
         (0..=n).map(|i| i as f64 * self.dt_s)
     }
 
-    /// Appends every ball's sample at `t`, in ball order.
-    fn samples_at(&self, t: f64, out: &mut Vec<BallSample>) {
-        let mut here: Vec<BallSample> = self
-            .segments
-            .iter()
-            .filter(|s| s.start_s <= t && t < s.end_s)
-            .map(|s| {
+    /// Calls `f` with every ball's sample at each sample time in turn, in ball order
+    /// (where two segments of a ball hold t, the one made first). One sweep over the
+    /// segments sorted by start: a time costs the segments alive then, not all of them.
+    fn sweep<E>(&self, mut f: impl FnMut(&[BallSample]) -> Result<(), E>) -> Result<(), E> {
+        let segs = &self.segments;
+        let mut order: Vec<usize> = (0..segs.len()).collect();
+        order.sort_by(|&a, &b| segs[a].start_s.total_cmp(&segs[b].start_s));
+        let (mut next, mut alive, mut here) = (0, Vec::new(), Vec::new());
+        for t in self.sample_times() {
+            while next < order.len() && segs[order[next]].start_s <= t {
+                alive.push(order[next]);
+                next += 1;
+            }
+            alive.retain(|&i| t < segs[i].end_s);
+            alive.sort_unstable();
+            here.clear();
+            here.extend(alive.iter().map(|&i| {
+                let s = &segs[i];
                 let (x, y) = s.position(t);
                 BallSample {
                     t_s: t,
@@ -764,11 +801,12 @@ impl Simulation {
                     y_m: y,
                     in_flight: matches!(s.kind, SegmentKind::Flight { .. }),
                 }
-            })
-            .collect();
-        here.sort_by_key(|s| s.ball);
-        here.dedup_by_key(|s| s.ball);
-        out.extend(here);
+            }));
+            here.sort_by_key(|s: &BallSample| s.ball);
+            here.dedup_by_key(|s| s.ball);
+            f(&here)?;
+        }
+        Ok(())
     }
 
     /// Writes the samples as CSV: a header `t_s,ball,x_m,y_m,state`, then one row per
@@ -777,11 +815,8 @@ impl Simulation {
     pub fn write_csv<W: Write>(&self, mut w: W) -> std::io::Result<()> {
         let (mut bt, mut bx, mut by) = (ryu::Buffer::new(), ryu::Buffer::new(), ryu::Buffer::new());
         writeln!(w, "t_s,ball,x_m,y_m,state")?;
-        let mut here = Vec::new();
-        for t in self.sample_times() {
-            here.clear();
-            self.samples_at(t, &mut here);
-            for s in &here {
+        self.sweep(|here| {
+            for s in here {
                 writeln!(
                     w,
                     "{},{},{},{},{}",
@@ -792,8 +827,8 @@ impl Simulation {
                     if s.in_flight { "in_flight" } else { "in_hand" }
                 )?;
             }
-        }
-        Ok(())
+            Ok(())
+        })
     }
 
     /// Number of balls.
@@ -810,9 +845,17 @@ impl Simulation {
             .iter()
             .filter(|s| matches!(s.kind, SegmentKind::Flight { .. }))
             .collect();
+        // flights are made in time order; sorted by start (stably, so ties keep that
+        // order), a flight meets only the ones that start before it ends: the scan
+        // costs the flights times the balls aloft together, not the flights squared
+        let mut flights = flights;
+        flights.sort_by(|a, b| a.start_s.total_cmp(&b.start_s));
         let mut best: Option<Approach> = None;
         for (i, a) in flights.iter().enumerate() {
             for b in &flights[i + 1..] {
+                if b.start_s >= a.end_s.min(self.duration_s) {
+                    break;
+                }
                 if a.ball == b.ball {
                     continue;
                 }
@@ -823,16 +866,19 @@ impl Simulation {
                 if hi <= lo {
                     continue;
                 }
-                let dist = |t: f64| {
+                // the search compares squared distances (no square root); the distance
+                // itself is taken once, at the end
+                let dist2 = |t: f64| {
                     let (p, q) = (a.position(t), b.position(t));
-                    (p.0 - q.0).hypot(p.1 - q.1)
+                    let (dx, dy) = (p.0 - q.0, p.1 - q.1);
+                    dx * dx + dy * dy
                 };
                 let n = 200usize;
                 let h = (hi - lo) / n as f64;
-                let (mut tm, mut dm) = (lo, dist(lo));
+                let (mut tm, mut dm) = (lo, dist2(lo));
                 for k in 1..=n {
                     let t = lo + k as f64 * h;
-                    let d = dist(t);
+                    let d = dist2(t);
                     if d < dm {
                         dm = d;
                         tm = t;
@@ -844,16 +890,17 @@ impl Simulation {
                 for _ in 0..60 {
                     let c = x1 - phi * (x1 - x0);
                     let d = x0 + phi * (x1 - x0);
-                    if dist(c) < dist(d) {
+                    if dist2(c) < dist2(d) {
                         x1 = d;
                     } else {
                         x0 = c;
                     }
                 }
                 let t = 0.5 * (x0 + x1);
-                let (d, t) = if dist(t) < dm { (dist(t), t) } else { (dm, tm) };
+                let t = if dist2(t) < dm { t } else { tm };
+                let (p, q) = (a.position(t), b.position(t));
+                let d = (p.0 - q.0).hypot(p.1 - q.1);
                 if best.is_none_or(|bst| d < bst.distance_m) {
-                    let (p, q) = (a.position(t), b.position(t));
                     best = Some(Approach {
                         distance_m: d,
                         t_s: t,

@@ -31,7 +31,7 @@
 use super::juggle::{Approach, Hands, Juggle, JuggleError, Simulation, ThrowPlan, Timing};
 use super::siteswap::{Analysis, ValidSiteswap};
 use crate::flight::FlightModel;
-use crate::param::Param;
+use crate::param::{Param, ParamError, Range};
 use serde::Serialize;
 
 /// Hand periods simulated unless [`ReportBuilder::periods`] says otherwise.
@@ -41,8 +41,12 @@ pub const DEFAULT_SAMPLE_STEP_S: f64 = 0.01;
 /// Ball radius for the collision check when neither [`ReportBuilder::ball_radius_m`]
 /// nor the model ([`FlightModel::ball_radius_m`]) gives one, m (a 65 mm beanbag).
 pub const DEFAULT_BALL_RADIUS_M: f64 = 0.0325;
-/// Most trajectory samples (times) a report may ask for.
+/// Most trajectory samples (sample times × balls) a report may ask for.
 pub const MAX_SAMPLES: f64 = 1e7;
+/// Most flights × balls the collision check of a report may look at (each flight is
+/// compared with the balls aloft with it, a few hundred positions each: about a
+/// second at the limit).
+pub const MAX_FLIGHT_CHECKS: f64 = 5e4;
 
 /// The timing of a pattern. Fields are in alphabetical order, the order of the JSON keys.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -193,7 +197,8 @@ impl<M: FlightModel> ReportBuilder<'_, M> {
     }
 
     /// Checks the values (periods, sample step, ball radius, then at most
-    /// [`MAX_SAMPLES`] sample times), flies every ball and checks for collisions.
+    /// [`MAX_FLIGHT_CHECKS`] flights × balls, and at most [`MAX_SAMPLES`] sample times ×
+    /// balls), flies every ball and checks for collisions.
     pub fn run(self) -> Result<PatternReport, JuggleError> {
         let j = self.juggle;
         let periods = Param::Periods.check(self.periods)?;
@@ -203,8 +208,21 @@ impl<M: FlightModel> ReportBuilder<'_, M> {
             None => j.model().ball_radius_m().unwrap_or(DEFAULT_BALL_RADIUS_M),
         };
         let timing = j.timing();
-        let duration = periods * j.siteswap().hand_period() as f64 * timing.beat_s();
-        if duration / step > MAX_SAMPLES {
+        let ss = j.siteswap();
+        // the collision check compares each flight with the balls aloft with it
+        let flights = ss.placed_throws().iter().filter(|p| p.value > 0).count() as f64;
+        let per_period = flights * (j.balls().max(1) as f64);
+        if periods * per_period > MAX_FLIGHT_CHECKS {
+            return Err(ParamError {
+                parameter: Param::Periods,
+                value: periods,
+                range: Range::new(0.0, false, MAX_FLIGHT_CHECKS / per_period, true)
+                    .because("at most 50 000 flights × balls in the collision check"),
+            }
+            .into());
+        }
+        let duration = periods * ss.hand_period() as f64 * timing.beat_s();
+        if (duration / step + 1.0) * (j.balls().max(1) as f64) > MAX_SAMPLES {
             return Err(JuggleError::TooManySamples {
                 periods,
                 sample_step_s: step,
