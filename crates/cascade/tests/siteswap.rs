@@ -417,3 +417,312 @@ proptest! {
         }
     }
 }
+
+/// The ball counts of a state ("11{40}0" → [1, 1, 40, 0]; a synchronous "(1{37},10)"
+/// gives both hands' counts in turn).
+fn state_counts(s: &str) -> Vec<u32> {
+    let mut out = Vec::new();
+    let mut chars = s.chars();
+    while let Some(c) = chars.next() {
+        match c {
+            '{' => {
+                let n: String = chars.by_ref().take_while(|&c| c != '}').collect();
+                out.push(n.parse().unwrap_or_else(|_| panic!("{s}: {{{n}}}")));
+            }
+            '(' | ')' | ',' => {}
+            c => out.push(c.to_digit(36).unwrap_or_else(|| panic!("{s}: '{c}'"))),
+        }
+    }
+    out
+}
+
+/// A count written as a state writes it, independently: base 36 below 36, else {n}.
+fn count_text(c: u32) -> String {
+    if c < 36 {
+        std::char::from_digit(c, 36).unwrap().to_string()
+    } else {
+        format!("{{{c}}}")
+    }
+}
+
+/// A pattern built from parts, with everything worked out by brute force, independently
+/// of the library: validity by counting the balls thrown from and landing on every slot
+/// of one period, and the states by flying the periodic pattern from far back.
+#[derive(Debug, Clone)]
+struct Built {
+    text: String,
+    /// async: one slot per beat; sync: two per pair (left, right). Each slot's throws
+    /// as (value, crosses).
+    slots: Vec<Vec<(u32, bool)>>,
+    sync: bool,
+}
+
+impl Built {
+    fn async_(beats: Vec<Vec<u32>>) -> Self {
+        let mut text = String::new();
+        for b in &beats {
+            let digits: String = b.iter().map(|&v| std::char::from_digit(v, 36).unwrap()).collect();
+            if b.len() > 1 {
+                text.push_str(&format!("[{digits}]"));
+            } else {
+                text.push_str(&digits);
+            }
+        }
+        let slots = beats
+            .into_iter()
+            .map(|b| b.into_iter().map(|v| (v, false)).collect())
+            .collect();
+        Self { text, slots, sync: false }
+    }
+
+    fn sync(pairs: Vec<[Vec<(u32, bool)>; 2]>, star: bool) -> Self {
+        let hand = |ts: &[(u32, bool)]| -> String {
+            let s: String = ts
+                .iter()
+                .map(|&(v, x)| format!("{}{}", std::char::from_digit(v, 36).unwrap(), if x { "x" } else { "" }))
+                .collect();
+            if ts.len() > 1 { format!("[{s}]") } else { s }
+        };
+        let mut text: String = pairs.iter().map(|[l, r]| format!("({},{})", hand(l), hand(r))).collect();
+        let mut all = pairs.clone();
+        if star {
+            text.push('*');
+            all.extend(pairs.into_iter().map(|[l, r]| [r, l]));
+        }
+        let slots = all.into_iter().flat_map(|[l, r]| [l, r]).collect();
+        Self { text, slots, sync: true }
+    }
+
+    /// Beats per period.
+    fn period(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// (beat within the period, hand or 0 for async) where a throw from slot i lands.
+    fn lands(&self, i: usize, v: u32, x: bool) -> usize {
+        let n = self.slots.len();
+        if self.sync {
+            // slot 2k + h: pair k at beat 2k; lands v beats later, same hand unless x
+            let (k, h) = (i / 2, i % 2);
+            let pairs = n / 2;
+            2 * ((k + v as usize / 2) % pairs) + (h ^ x as usize)
+        } else {
+            (i + v as usize) % n
+        }
+    }
+
+    fn valid(&self) -> bool {
+        if self.sync && self.slots.iter().flatten().any(|&(v, _)| v % 2 == 1) {
+            return false;
+        }
+        let n = self.slots.len();
+        let mut arriving = vec![0usize; n];
+        for (i, ts) in self.slots.iter().enumerate() {
+            for &(v, x) in ts.iter().filter(|t| t.0 > 0) {
+                arriving[self.lands(i, v, x)] += 1;
+            }
+        }
+        (0..n).all(|i| arriving[i] == self.slots[i].iter().filter(|t| t.0 > 0).count())
+    }
+
+    fn sum(&self) -> u64 {
+        self.slots.iter().flatten().map(|t| t.0 as u64).sum()
+    }
+
+    /// The states by brute force: at each throwing beat t, the throws made in the
+    /// 4·(h + period) beats before it that land in [t, t + h).
+    fn states(&self) -> Vec<String> {
+        let n = self.slots.len();
+        let h = self.slots.iter().flatten().map(|t| t.0).max().unwrap_or(0).max(1) as i64;
+        let back = 4 * (h + n as i64);
+        let step = if self.sync { 2 } else { 1 };
+        let mut out = Vec::new();
+        for t in (0..n as i64).step_by(step) {
+            let mut counts = vec![[0u32; 2]; h as usize];
+            for s in (t - back)..t {
+                // the slots thrown at beat s (sync: only even beats throw, both hands)
+                let beat = s.rem_euclid(n as i64) as usize;
+                let from: Vec<(usize, usize)> = if self.sync {
+                    if beat % 2 == 1 { vec![] } else { vec![(beat, 0), (beat + 1, 1)] }
+                } else {
+                    // async: the hand alternates with the absolute beat
+                    vec![(beat, s.rem_euclid(2) as usize)]
+                };
+                for (slot, hand) in from {
+                    for &(v, x) in &self.slots[slot] {
+                        let land = s + v as i64;
+                        if v > 0 && land >= t && land < t + h {
+                            let land_hand = if self.sync { hand ^ x as usize } else { (land.rem_euclid(2)) as usize };
+                            counts[(land - t) as usize][land_hand] += 1;
+                        }
+                    }
+                }
+            }
+            out.push(if self.sync {
+                let row = |hd: usize| -> String { counts.iter().step_by(2).map(|c| count_text(c[hd])).collect() };
+                format!("({},{})", row(0), row(1))
+            } else {
+                counts.iter().map(|c| count_text(c[0] + c[1])).collect()
+            });
+        }
+        out
+    }
+
+    /// The shortest period (in beats) that repeats the throws as written.
+    fn minimal_period(&self) -> usize {
+        let per = if self.sync { 2 } else { 1 };
+        let units: Vec<Vec<Vec<(u32, bool)>>> = self.slots.chunks(per).map(|c| c.to_vec()).collect();
+        let n = units.len();
+        (1..=n)
+            .find(|&d| n % d == 0 && (0..n).all(|i| units[i] == units[i % d]))
+            .unwrap()
+            * per
+    }
+}
+
+/// Every property of the analysis of `b` against its brute-force reference.
+fn check_built(b: &Built) -> Result<(), TestCaseError> {
+    let a = analyze(&b.text).map_err(|e| TestCaseError::fail(format!("{}: {e}", b.text)))?;
+    prop_assert_eq!(a.valid, b.valid(), "{}: {:?}", &b.text, &a.reason);
+    prop_assert_eq!(a.period as usize, b.period(), "{}", &b.text);
+    prop_assert_eq!(a.minimal_period as usize, b.minimal_period(), "{}", &b.text);
+    if !a.valid {
+        prop_assert!(a.reason.is_some() && a.states.is_empty());
+        return Ok(());
+    }
+    let balls = a.balls.unwrap();
+    // balls = the average throw
+    prop_assert_eq!(balls as u64 * b.period() as u64, b.sum(), "{}", &b.text);
+    // the states flown by brute force, one per throwing beat, each holding every ball
+    prop_assert_eq!(&a.states, &b.states(), "{}", &b.text);
+    for s in &a.states {
+        prop_assert_eq!(state_counts(s).iter().sum::<u32>(), balls, "{}: {}", &b.text, s);
+    }
+    // prime: no state twice; ground state: the ground is one of them
+    let distinct: std::collections::HashSet<&String> = a.states.iter().collect();
+    prop_assert_eq!(a.prime, distinct.len() == a.states.len());
+    let ground = a.ground.clone().unwrap();
+    prop_assert_eq!(state_counts(&ground).iter().sum::<u32>(), balls);
+    if a.states.contains(&ground) {
+        prop_assert!(a.ground_state, "{}", &b.text);
+    }
+    // the orbits share out the balls and the nonzero throws of one period
+    prop_assert_eq!(a.orbits.iter().map(|o| o.balls).sum::<u32>(), balls);
+    let throws = b.slots.iter().flatten().filter(|t| t.0 > 0).count();
+    prop_assert_eq!(a.orbits.iter().map(|o| o.throws.len()).sum::<usize>(), throws);
+    Ok(())
+}
+
+fn async_beats() -> impl Strategy<Value = Built> {
+    proptest::collection::vec(proptest::collection::vec(0u32..14, 1..4), 1..8).prop_map(Built::async_)
+}
+
+fn sync_pairs() -> impl Strategy<Value = Built> {
+    let hand = proptest::collection::vec(((0u32..7).prop_map(|v| 2 * v), any::<bool>()), 1..3);
+    (proptest::collection::vec([hand.clone(), hand], 1..5), any::<bool>())
+        .prop_map(|(pairs, star)| Built::sync(pairs, star))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// Multiplex and synchronous patterns (stars too): validity by counting each slot's
+    /// throws and landings, balls, period, minimal period, states by brute force,
+    /// primality, ground state, orbits.
+    #[test]
+    fn multiplex_analysis_agrees_with_brute_force(b in async_beats()) {
+        check_built(&b)?;
+    }
+
+    #[test]
+    fn synchronous_analysis_agrees_with_brute_force(b in sync_pairs()) {
+        check_built(&b)?;
+    }
+
+    /// Vanilla patterns (the permutation test's domain) through the same checks.
+    #[test]
+    // (33 is 'x', which after a throw reads as a cross: left out)
+    fn vanilla_analysis_agrees_with_brute_force(
+        ts in proptest::collection::vec((0u32..35).prop_map(|v| if v >= 33 { v + 1 } else { v }), 1..12)
+    ) {
+        check_built(&Built::async_(ts.into_iter().map(|t| vec![t]).collect()))?;
+    }
+
+    /// Any text: parsing never panics, an error's position lies in or just past the
+    /// text, and whatever parses is analyzed without panicking.
+    #[test]
+    fn any_text_parses_or_says_where(text in "[0-9a-zA-Z\\[\\]\\(\\),*xX {}#]{0,40}") {
+        match Siteswap::parse(&text) {
+            Ok(ss) => {
+                let a = ss.analyze();
+                prop_assert_eq!(a.valid, a.reason.is_none());
+            }
+            Err(e) => prop_assert!(e.position >= 1 && e.position <= text.chars().count() + 1, "{}: {}", text, e),
+        }
+    }
+}
+
+/// A state holds any count: one beat of 169 throws of 3 (a u8 overflowed at 169) lands
+/// 169 balls on each of the next 3 beats, and 40 z's 40 on each of the next 35.
+#[test]
+fn states_hold_any_count() {
+    let a = analyze(&format!("[{}]", "3".repeat(169))).unwrap();
+    assert_eq!((a.balls, a.states.clone()), (Some(507), vec!["{169}{169}{169}".to_string()]));
+    let a = analyze(&format!("[{}]", "z".repeat(40))).unwrap();
+    assert_eq!(a.states, vec!["{40}".repeat(35)]);
+    // 35 stays one character
+    let a = analyze(&format!("[{}]", "1".repeat(35))).unwrap();
+    assert_eq!(a.states, vec!["z"]);
+    // a throw made in code above the notation's 35 is written the same way
+    assert_eq!(Throw { value: 36, cross: true }.to_string(), "{36}x");
+}
+
+/// The length limit: the longest pattern is analyzed, one character more is refused at
+/// the first character over, and messages quote a window of a long pattern, not all of it.
+#[test]
+fn long_patterns_are_capped_and_quoted_short() {
+    use cascade::pattern::siteswap::MAX_PATTERN_CHARS as MAX;
+    let e = Siteswap::parse(&"3".repeat(MAX + 1)).unwrap_err();
+    assert_eq!((e.kind, e.position), (ParseErrorKind::TooLong(MAX), MAX + 1));
+    assert_eq!(analyze(&"3".repeat(MAX)).unwrap().balls, Some(3));
+    // an unreadable character in the middle of a long pattern: its window and position
+    let mut text = "5".repeat(MAX);
+    text.replace_range(9999..10000, ")");
+    let msg = ValidSiteswap::parse(&text).unwrap_err().to_string();
+    assert!(msg.starts_with("cannot read the pattern '...5555"), "{msg}");
+    assert!(msg.contains("5)5") && msg.contains("at position 10000"), "{msg}");
+    assert!(msg.len() < 200, "{} characters: {msg}", msg.len());
+    // an invalid one: the window is at the colliding beat (beat 3, position 4)
+    let text = format!("5551{}", "3".repeat(100));
+    let msg = ValidSiteswap::parse(&text).unwrap_err().to_string();
+    assert!(msg.starts_with("'5551333333"), "{msg}");
+    assert!(msg.contains("(104 characters)") && msg.len() < 200, "{msg}");
+    // a collision of a huge multiplex lists 6 throws and how many more: 100 u's (30)
+    // from beat 0, the 2 from beat 1 and the 1 from beat 2 all land on beat 0 (mod 3)
+    let msg = analyze(&format!("[{}]21", "u".repeat(100))).unwrap().reason.unwrap();
+    assert!(msg.contains("and 96 more land together on beat 0, which throws only 100"), "{msg}");
+}
+
+/// The analysis is near-linear: the slowest patterns at the limit (long periods, big
+/// multiplexes, odd periods that double, synchronous stars) take well under a second in
+/// release; the quadratic states and orbits took 3.4 s for 20 000 nines alone.
+#[test]
+fn worst_patterns_at_the_limit_are_fast() {
+    use cascade::pattern::siteswap::MAX_PATTERN_CHARS as MAX;
+    let cases = [
+        "9".repeat(MAX),
+        "z".repeat(MAX - 1),
+        format!("[{}]", "z".repeat(MAX - 2)),
+        "[zy]".repeat(MAX / 4),
+        "b97531".repeat(MAX / 6),
+        format!("{}*", "([yy],[yy])".repeat((MAX - 1) / 11)),
+        format!("[{}]21", "u".repeat(MAX - 4)),
+    ];
+    for p in &cases {
+        let t = std::time::Instant::now();
+        let a = analyze(p).unwrap();
+        let s = t.elapsed().as_secs_f64();
+        assert!(s < 2.0, "{}...: {s} s", &p[..10]);
+        assert!(a.valid || a.reason.is_some());
+    }
+}
