@@ -17,13 +17,16 @@ use std::path::PathBuf;
 /// primality and orbits.
 ///
 /// Notation: async throws 0-9, a-z (a = 10); multiplex [..]; sync pairs (a,b) with x for
-/// a crossing throw and a trailing * for the mirrored repeat. Exit code 0 for a valid
-/// pattern, 1 for a well-formed but invalid one, 2 for one that cannot be parsed.
+/// a crossing throw and a trailing * for the mirrored repeat; at most 20000 characters.
+/// States count the balls landing on each coming beat with the same digits, then {36},
+/// {37}, ... from 36 on. Exit code 0 for a valid pattern, 1 for a well-formed but invalid
+/// one, 2 for one that cannot be parsed.
 ///
 /// Examples: cascade siteswap 531; cascade siteswap '(4,2x)*' --json
 #[derive(Args, Debug)]
 pub struct SiteswapArgs {
-    /// The pattern.
+    /// The pattern: at most 20000 characters. Its states count the balls landing on each
+    /// coming beat as 0-9, a-z (10-35), then {36}, {37}, ...
     #[arg(value_name = "PATTERN", allow_hyphen_values = true)]
     pub pattern: String,
 
@@ -105,7 +108,8 @@ pub fn run_siteswap(a: SiteswapArgs) -> Result<u8, UserError> {
 /// Example: cascade pattern 531 --beat 0.25 --dwell-ratio 0.5 --ball beanbag
 #[derive(Args, Debug)]
 pub struct PatternArgs {
-    /// The pattern (siteswap).
+    /// The pattern (siteswap): at most 20000 characters. Its states count the balls
+    /// landing on each coming beat as 0-9, a-z (10-35), then {36}, {37}, ...
     #[arg(value_name = "PATTERN", allow_hyphen_values = true)]
     pub pattern: String,
 
