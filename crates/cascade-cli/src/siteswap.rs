@@ -154,7 +154,21 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
     let siteswap = ValidSiteswap::parse(&a.pattern)?;
     let (timing, hands) = a.juggle.timing_and_hands()?;
     let model = a.model.model()?;
-    let juggle = Juggle::new(siteswap, timing, hands, model)?;
+    let juggle = Juggle::new(siteswap, timing, hands, model).map_err(|e| match e {
+        // the flight time and distance come from the flags: say which
+        JuggleError::Design {
+            value,
+            hand,
+            source,
+        } => UserError(format!(
+            "throw {value} from hand {hand}: {source}; the flight is {value} × --beat {} s - dwell {} s long \
+             and reaches across --hand-separation plus --catch-offset: a shorter --beat, a longer dwell \
+             or weaker drag may fly it",
+            timing.beat_s(),
+            timing.dwell_s()
+        )),
+        e => e.into(),
+    })?;
     let mut report = juggle
         .report()
         .periods(a.periods)

@@ -160,6 +160,11 @@ fn item12_pattern_errors_name_the_flag() {
         &["pattern", "531", "--beat", "0.25", "--dwell-ratio", "0.65"],
         &["--dwell-ratio must be in [0, 0.498]", "got 0.65"],
     );
+    // a launch the drag model cannot find names the flags its flight comes from
+    refused(
+        &["pattern", "z", "--beat", "10", "--ball", "beanbag"],
+        &["throw 35 from hand 0", "350 s", "--beat 10 s", "--hand-separation", "--catch-offset"],
+    );
     // a huge invalid or unreadable pattern is quoted as a window with its position
     let mut p = "5".repeat(19_000);
     p.replace_range(12_344..12_345, "#");
