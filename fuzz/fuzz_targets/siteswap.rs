@@ -27,7 +27,10 @@ fn state_counts(s: &str) -> Vec<u32> {
                 out.push(v);
             }
             '(' | ')' | ',' => {}
-            c => out.push(c.to_digit(36).unwrap_or_else(|| panic!("'{c}' in state {s}"))),
+            c => out.push(
+                c.to_digit(36)
+                    .unwrap_or_else(|| panic!("'{c}' in state {s}")),
+            ),
         }
     }
     out
@@ -78,7 +81,10 @@ fuzz_target!(|data: &[u8]| {
     let ss = match Siteswap::parse(&text) {
         Ok(ss) => ss,
         Err(e) => {
-            assert!(e.position >= 1 && e.position <= chars + 1, "{e} in {chars} chars");
+            assert!(
+                e.position >= 1 && e.position <= chars + 1,
+                "{e} in {chars} chars"
+            );
             let msg = ValidSiteswap::parse(&text).unwrap_err().to_string();
             assert!(msg.chars().count() < 400, "{} chars: {msg}", msg.len());
             return;
@@ -91,8 +97,16 @@ fuzz_target!(|data: &[u8]| {
     assert!(a.minimal_period >= 1 && n % a.minimal_period == 0);
     let per = if ss.is_synchronous() { 2 } else { 1 };
     let m = a.minimal_period as usize;
-    assert!((0..slots.len()).all(|i| slots[i] == slots[i % m]), "{text}: minimal period {m}");
-    assert_eq!(a.valid, counted_valid(&ss, &slots), "{text}: {:?}", a.reason);
+    assert!(
+        (0..slots.len()).all(|i| slots[i] == slots[i % m]),
+        "{text}: minimal period {m}"
+    );
+    assert_eq!(
+        a.valid,
+        counted_valid(&ss, &slots),
+        "{text}: {:?}",
+        a.reason
+    );
     assert_eq!(a.valid, a.reason.is_none());
     match ValidSiteswap::parse(&text) {
         Ok(v) => {
@@ -114,16 +128,33 @@ fuzz_target!(|data: &[u8]| {
     assert_eq!(balls as u64 * n, sum, "{text}");
     assert_eq!(a.states.len() as u64, n / per as u64);
     for s in &a.states {
-        assert_eq!(state_counts(s).iter().sum::<u32>(), balls, "{text}: state {s}");
+        assert_eq!(
+            state_counts(s).iter().sum::<u32>(),
+            balls,
+            "{text}: state {s}"
+        );
     }
-    let ground = a.ground.clone().expect("a valid pattern has a ground state");
-    assert_eq!(state_counts(&ground).iter().sum::<u32>(), balls, "{text}: ground {ground}");
+    let ground = a
+        .ground
+        .clone()
+        .expect("a valid pattern has a ground state");
+    assert_eq!(
+        state_counts(&ground).iter().sum::<u32>(),
+        balls,
+        "{text}: ground {ground}"
+    );
     if a.states.contains(&ground) {
         assert!(a.ground_state, "{text}");
     }
     let distinct: std::collections::HashSet<&String> = a.states.iter().collect();
     assert_eq!(a.prime, distinct.len() == a.states.len(), "{text}");
-    assert_eq!(a.orbits.iter().map(|o| o.balls as u64).sum::<u64>(), balls as u64);
+    assert_eq!(
+        a.orbits.iter().map(|o| o.balls as u64).sum::<u64>(),
+        balls as u64
+    );
     let throws = slots.iter().flatten().filter(|t| t.0 > 0).count();
-    assert_eq!(a.orbits.iter().map(|o| o.throws.len()).sum::<usize>(), throws);
+    assert_eq!(
+        a.orbits.iter().map(|o| o.throws.len()).sum::<usize>(),
+        throws
+    );
 });

@@ -56,14 +56,24 @@ fn item04_state_counts_of_36_and_more() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let text = String::from_utf8(out.stdout).unwrap();
     let states = text.lines().find(|l| l.starts_with("states")).unwrap();
-    assert_eq!(states.split_whitespace().nth(1), Some("{40}".repeat(35).as_str()));
+    assert_eq!(
+        states.split_whitespace().nth(1),
+        Some("{40}".repeat(35).as_str())
+    );
     // 35 is still the one character z
-    let v = json(&cascade(&["siteswap", &format!("[{}]", "1".repeat(35)), "--json"]));
+    let v = json(&cascade(&[
+        "siteswap",
+        &format!("[{}]", "1".repeat(35)),
+        "--json",
+    ]));
     assert_eq!(v["states"][0], "z");
     // the notation is said in --help
     for cmd in ["siteswap", "pattern"] {
         let help = String::from_utf8(cascade(&[cmd, "--help"]).stdout).unwrap();
-        assert!(help.contains("{36}") && help.contains("20000 characters"), "{help}");
+        assert!(
+            help.contains("{36}") && help.contains("20000 characters"),
+            "{help}"
+        );
     }
 }
 
@@ -76,24 +86,46 @@ fn item10_long_siteswaps_are_fast_or_refused() {
     let v = json(&cascade(&["siteswap", &p, "--json"]));
     // the quadratic analysis took 3.4 s here; near-linear it takes a few hundredths
     assert!(t.elapsed().as_secs_f64() < 2.0, "{:?}", t.elapsed());
-    assert_eq!((v["balls"].as_u64(), v["period"].as_u64()), (Some(9), Some(20_000)));
+    assert_eq!(
+        (v["balls"].as_u64(), v["period"].as_u64()),
+        (Some(9), Some(20_000))
+    );
     assert_eq!(v["minimal_period"], 1);
     let p = "9".repeat(100_000);
     let t = std::time::Instant::now();
     let e = refused(
         &["siteswap", &p],
-        &["longer than 20000 characters", "at position 20001", "(100000 characters)"],
+        &[
+            "longer than 20000 characters",
+            "at position 20001",
+            "(100000 characters)",
+        ],
     );
     assert!(t.elapsed().as_secs_f64() < 2.0, "{:?}: {e}", t.elapsed());
     // pattern: the collision check is bounded, and --periods says its range
     refused(
         &["pattern", "3", "--beat", "0.25", "--periods", "1e5"],
-        &["--periods must be in (0, 8333.", "collision check", "got 100000"],
+        &[
+            "--periods must be in (0, 8333.",
+            "collision check",
+            "got 100000",
+        ],
     );
     let p = "b97531".repeat(3333);
     let t = std::time::Instant::now();
-    refused(&["pattern", &p, "--beat", "0.25"], &["--periods must be in (0, 0.4"]);
-    let out = cascade(&["pattern", &p, "--beat", "0.25", "--periods", "0.4", "--json"]);
+    refused(
+        &["pattern", &p, "--beat", "0.25"],
+        &["--periods must be in (0, 0.4"],
+    );
+    let out = cascade(&[
+        "pattern",
+        &p,
+        "--beat",
+        "0.25",
+        "--periods",
+        "0.4",
+        "--json",
+    ]);
     let v = json(&out);
     assert!(all_finite(&v));
     assert_eq!(v["analysis"]["balls"], 6);
@@ -113,7 +145,14 @@ fn item03_pattern_results_are_finite_or_refused() {
         &["--beat must be in [0.001, 10] s"],
     );
     refused(
-        &["pattern", "3", "--beat", "0.25", "--hand-separation", "1e308"],
+        &[
+            "pattern",
+            "3",
+            "--beat",
+            "0.25",
+            "--hand-separation",
+            "1e308",
+        ],
         &["--hand-separation must be in [0, 10] m"],
     );
     refused(
@@ -128,20 +167,44 @@ fn item03_pattern_results_are_finite_or_refused() {
     // the extremes that are accepted fly finite launches
     for args in [
         &["pattern", "z", "--beat", "10", "--gravity", "1e4", "--json"][..],
-        &["pattern", "1", "--beat", "0.001", "--hand-separation", "10", "--catch-offset", "10", "--json"],
-        &["pattern", "1", "--beat", "0.25", "--dwell", "0.249", "--json"],
+        &[
+            "pattern",
+            "1",
+            "--beat",
+            "0.001",
+            "--hand-separation",
+            "10",
+            "--catch-offset",
+            "10",
+            "--json",
+        ],
+        &[
+            "pattern", "1", "--beat", "0.25", "--dwell", "0.249", "--json",
+        ],
         &["pattern", "531", "--beat", "0.001", "--json"],
     ] {
         let v = json(&cascade(args));
         assert!(all_finite(&v), "{args:?}");
         let t = &v["throws"][0];
         for k in ["speed_m_s", "apex_height_m", "angle_deg", "ideal_speed_m_s"] {
-            assert!(t[k].as_f64().is_some_and(f64::is_finite), "{args:?}: {k} = {}", t[k]);
+            assert!(
+                t[k].as_f64().is_some_and(f64::is_finite),
+                "{args:?}: {k} = {}",
+                t[k]
+            );
         }
     }
     // z (35 beats of 10 s, 350 s of flight) under 1e4 m/s²: without drag the apex is
     // g·T²/8 = 1e4 · 350² / 8 = 1.53125e8 m
-    let v = json(&cascade(&["pattern", "z", "--beat", "10", "--gravity", "1e4", "--json"]));
+    let v = json(&cascade(&[
+        "pattern",
+        "z",
+        "--beat",
+        "10",
+        "--gravity",
+        "1e4",
+        "--json",
+    ]));
     let apex = v["throws"][0]["apex_height_m"].as_f64().unwrap();
     assert!((apex / 1.53125e8 - 1.0).abs() < 1e-9, "{apex}");
 }
@@ -163,14 +226,25 @@ fn item12_pattern_errors_name_the_flag() {
     // a launch the drag model cannot find names the flags its flight comes from
     refused(
         &["pattern", "z", "--beat", "10", "--ball", "beanbag"],
-        &["throw 35 from hand 0", "350 s", "--beat 10 s", "--hand-separation", "--catch-offset"],
+        &[
+            "throw 35 from hand 0",
+            "350 s",
+            "--beat 10 s",
+            "--hand-separation",
+            "--catch-offset",
+        ],
     );
     // a huge invalid or unreadable pattern is quoted as a window with its position
     let mut p = "5".repeat(19_000);
     p.replace_range(12_344..12_345, "#");
     refused(
         &["pattern", &p, "--beat", "0.25"],
-        &["unknown character '#'", "at position 12345", "(19000 characters)", "5#5"],
+        &[
+            "unknown character '#'",
+            "at position 12345",
+            "(19000 characters)",
+            "5#5",
+        ],
     );
     let p = format!("5551{}", "3".repeat(10_000));
     refused(
@@ -184,6 +258,9 @@ fn item12_pattern_errors_name_the_flag() {
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8(out.stdout).unwrap();
     let reason = text.lines().find(|l| l.starts_with("invalid")).unwrap();
-    assert!(reason.contains("and 4996 more land together on beat 0"), "{reason}");
+    assert!(
+        reason.contains("and 4996 more land together on beat 0"),
+        "{reason}"
+    );
     assert!(reason.len() < 300, "{reason}");
 }

@@ -259,8 +259,7 @@ params! {
 pub const PATTERN_BEAT: Range = Range::new(1e-3, true, 10.0, true).because("a juggled pattern");
 /// Gravity for a juggled pattern (`pattern::juggle::Juggle`), narrower than
 /// [`Param::Gravity`]'s (about 1000 g at most).
-pub const PATTERN_GRAVITY: Range =
-    Range::new(0.0, false, 1e4, true).because("a juggled pattern");
+pub const PATTERN_GRAVITY: Range = Range::new(0.0, false, 1e4, true).because("a juggled pattern");
 /// The shortest flight of a juggled pattern's throw, s: it bounds the dwell, and the
 /// launch speed by the hands' distance over it.
 pub const PATTERN_MIN_FLIGHT_S: f64 = 1e-3;

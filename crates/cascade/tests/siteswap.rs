@@ -261,7 +261,9 @@ fn valid_siteswap_from_text() {
         3
     );
     match ValidSiteswap::parse("432").unwrap_err() {
-        PatternError::Invalid { pattern, source, .. } => {
+        PatternError::Invalid {
+            pattern, source, ..
+        } => {
             assert_eq!(pattern, "432");
             assert!(matches!(source, InvalidSiteswap::Collision { beat: 1, .. }));
         }
@@ -461,7 +463,10 @@ impl Built {
     fn async_(beats: Vec<Vec<u32>>) -> Self {
         let mut text = String::new();
         for b in &beats {
-            let digits: String = b.iter().map(|&v| std::char::from_digit(v, 36).unwrap()).collect();
+            let digits: String = b
+                .iter()
+                .map(|&v| std::char::from_digit(v, 36).unwrap())
+                .collect();
             if b.len() > 1 {
                 text.push_str(&format!("[{digits}]"));
             } else {
@@ -472,25 +477,46 @@ impl Built {
             .into_iter()
             .map(|b| b.into_iter().map(|v| (v, false)).collect())
             .collect();
-        Self { text, slots, sync: false }
+        Self {
+            text,
+            slots,
+            sync: false,
+        }
     }
 
     fn sync(pairs: Vec<[Vec<(u32, bool)>; 2]>, star: bool) -> Self {
         let hand = |ts: &[(u32, bool)]| -> String {
             let s: String = ts
                 .iter()
-                .map(|&(v, x)| format!("{}{}", std::char::from_digit(v, 36).unwrap(), if x { "x" } else { "" }))
+                .map(|&(v, x)| {
+                    format!(
+                        "{}{}",
+                        std::char::from_digit(v, 36).unwrap(),
+                        if x { "x" } else { "" }
+                    )
+                })
                 .collect();
-            if ts.len() > 1 { format!("[{s}]") } else { s }
+            if ts.len() > 1 {
+                format!("[{s}]")
+            } else {
+                s
+            }
         };
-        let mut text: String = pairs.iter().map(|[l, r]| format!("({},{})", hand(l), hand(r))).collect();
+        let mut text: String = pairs
+            .iter()
+            .map(|[l, r]| format!("({},{})", hand(l), hand(r)))
+            .collect();
         let mut all = pairs.clone();
         if star {
             text.push('*');
             all.extend(pairs.into_iter().map(|[l, r]| [r, l]));
         }
-        let slots = all.into_iter().flat_map(|[l, r]| [l, r]).collect();
-        Self { text, slots, sync: true }
+        let slots = all.into_iter().flatten().collect();
+        Self {
+            text,
+            slots,
+            sync: true,
+        }
     }
 
     /// Beats per period.
@@ -533,7 +559,14 @@ impl Built {
     /// 4·(h + period) beats before it that land in [t, t + h).
     fn states(&self) -> Vec<String> {
         let n = self.slots.len();
-        let h = self.slots.iter().flatten().map(|t| t.0).max().unwrap_or(0).max(1) as i64;
+        let h = self
+            .slots
+            .iter()
+            .flatten()
+            .map(|t| t.0)
+            .max()
+            .unwrap_or(0)
+            .max(1) as i64;
         let back = 4 * (h + n as i64);
         let step = if self.sync { 2 } else { 1 };
         let mut out = Vec::new();
@@ -543,7 +576,11 @@ impl Built {
                 // the slots thrown at beat s (sync: only even beats throw, both hands)
                 let beat = s.rem_euclid(n as i64) as usize;
                 let from: Vec<(usize, usize)> = if self.sync {
-                    if beat % 2 == 1 { vec![] } else { vec![(beat, 0), (beat + 1, 1)] }
+                    if beat % 2 == 1 {
+                        vec![]
+                    } else {
+                        vec![(beat, 0), (beat + 1, 1)]
+                    }
                 } else {
                     // async: the hand alternates with the absolute beat
                     vec![(beat, s.rem_euclid(2) as usize)]
@@ -552,14 +589,24 @@ impl Built {
                     for &(v, x) in &self.slots[slot] {
                         let land = s + v as i64;
                         if v > 0 && land >= t && land < t + h {
-                            let land_hand = if self.sync { hand ^ x as usize } else { (land.rem_euclid(2)) as usize };
+                            let land_hand = if self.sync {
+                                hand ^ x as usize
+                            } else {
+                                (land.rem_euclid(2)) as usize
+                            };
                             counts[(land - t) as usize][land_hand] += 1;
                         }
                     }
                 }
             }
             out.push(if self.sync {
-                let row = |hd: usize| -> String { counts.iter().step_by(2).map(|c| count_text(c[hd])).collect() };
+                let row = |hd: usize| -> String {
+                    counts
+                        .iter()
+                        .step_by(2)
+                        .map(|c| count_text(c[hd]))
+                        .collect()
+                };
                 format!("({},{})", row(0), row(1))
             } else {
                 counts.iter().map(|c| count_text(c[0] + c[1])).collect()
@@ -571,7 +618,8 @@ impl Built {
     /// The shortest period (in beats) that repeats the throws as written.
     fn minimal_period(&self) -> usize {
         let per = if self.sync { 2 } else { 1 };
-        let units: Vec<Vec<Vec<(u32, bool)>>> = self.slots.chunks(per).map(|c| c.to_vec()).collect();
+        let units: Vec<Vec<Vec<(u32, bool)>>> =
+            self.slots.chunks(per).map(|c| c.to_vec()).collect();
         let n = units.len();
         (1..=n)
             .find(|&d| n % d == 0 && (0..n).all(|i| units[i] == units[i % d]))
@@ -596,7 +644,13 @@ fn check_built(b: &Built) -> Result<(), TestCaseError> {
     // the states flown by brute force, one per throwing beat, each holding every ball
     prop_assert_eq!(&a.states, &b.states(), "{}", &b.text);
     for s in &a.states {
-        prop_assert_eq!(state_counts(s).iter().sum::<u32>(), balls, "{}: {}", &b.text, s);
+        prop_assert_eq!(
+            state_counts(s).iter().sum::<u32>(),
+            balls,
+            "{}: {}",
+            &b.text,
+            s
+        );
     }
     // prime: no state twice; ground state: the ground is one of them
     let distinct: std::collections::HashSet<&String> = a.states.iter().collect();
@@ -609,17 +663,24 @@ fn check_built(b: &Built) -> Result<(), TestCaseError> {
     // the orbits share out the balls and the nonzero throws of one period
     prop_assert_eq!(a.orbits.iter().map(|o| o.balls).sum::<u32>(), balls);
     let throws = b.slots.iter().flatten().filter(|t| t.0 > 0).count();
-    prop_assert_eq!(a.orbits.iter().map(|o| o.throws.len()).sum::<usize>(), throws);
+    prop_assert_eq!(
+        a.orbits.iter().map(|o| o.throws.len()).sum::<usize>(),
+        throws
+    );
     Ok(())
 }
 
 fn async_beats() -> impl Strategy<Value = Built> {
-    proptest::collection::vec(proptest::collection::vec(0u32..14, 1..4), 1..8).prop_map(Built::async_)
+    proptest::collection::vec(proptest::collection::vec(0u32..14, 1..4), 1..8)
+        .prop_map(Built::async_)
 }
 
 fn sync_pairs() -> impl Strategy<Value = Built> {
     let hand = proptest::collection::vec(((0u32..7).prop_map(|v| 2 * v), any::<bool>()), 1..3);
-    (proptest::collection::vec([hand.clone(), hand], 1..5), any::<bool>())
+    (
+        proptest::collection::vec([hand.clone(), hand], 1..5),
+        any::<bool>(),
+    )
         .prop_map(|(pairs, star)| Built::sync(pairs, star))
 }
 
@@ -667,14 +728,24 @@ proptest! {
 #[test]
 fn states_hold_any_count() {
     let a = analyze(&format!("[{}]", "3".repeat(169))).unwrap();
-    assert_eq!((a.balls, a.states.clone()), (Some(507), vec!["{169}{169}{169}".to_string()]));
+    assert_eq!(
+        (a.balls, a.states.clone()),
+        (Some(507), vec!["{169}{169}{169}".to_string()])
+    );
     let a = analyze(&format!("[{}]", "z".repeat(40))).unwrap();
     assert_eq!(a.states, vec!["{40}".repeat(35)]);
     // 35 stays one character
     let a = analyze(&format!("[{}]", "1".repeat(35))).unwrap();
     assert_eq!(a.states, vec!["z"]);
     // a throw made in code above the notation's 35 is written the same way
-    assert_eq!(Throw { value: 36, cross: true }.to_string(), "{36}x");
+    assert_eq!(
+        Throw {
+            value: 36,
+            cross: true
+        }
+        .to_string(),
+        "{36}x"
+    );
 }
 
 /// The length limit: the longest pattern is analyzed, one character more is refused at
@@ -683,14 +754,20 @@ fn states_hold_any_count() {
 fn long_patterns_are_capped_and_quoted_short() {
     use cascade::pattern::siteswap::MAX_PATTERN_CHARS as MAX;
     let e = Siteswap::parse(&"3".repeat(MAX + 1)).unwrap_err();
-    assert_eq!((e.kind, e.position), (ParseErrorKind::TooLong(MAX), MAX + 1));
+    assert_eq!(
+        (e.kind, e.position),
+        (ParseErrorKind::TooLong(MAX), MAX + 1)
+    );
     assert_eq!(analyze(&"3".repeat(MAX)).unwrap().balls, Some(3));
     // an unreadable character in the middle of a long pattern: its window and position
     let mut text = "5".repeat(MAX);
     text.replace_range(9999..10000, ")");
     let msg = ValidSiteswap::parse(&text).unwrap_err().to_string();
     assert!(msg.starts_with("cannot read the pattern '...5555"), "{msg}");
-    assert!(msg.contains("5)5") && msg.contains("at position 10000"), "{msg}");
+    assert!(
+        msg.contains("5)5") && msg.contains("at position 10000"),
+        "{msg}"
+    );
     assert!(msg.len() < 200, "{} characters: {msg}", msg.len());
     // an invalid one: the window is at the colliding beat (beat 3, position 4)
     let text = format!("5551{}", "3".repeat(100));
@@ -699,8 +776,14 @@ fn long_patterns_are_capped_and_quoted_short() {
     assert!(msg.contains("(104 characters)") && msg.len() < 200, "{msg}");
     // a collision of a huge multiplex lists 6 throws and how many more: 100 u's (30)
     // from beat 0, the 2 from beat 1 and the 1 from beat 2 all land on beat 0 (mod 3)
-    let msg = analyze(&format!("[{}]21", "u".repeat(100))).unwrap().reason.unwrap();
-    assert!(msg.contains("and 96 more land together on beat 0, which throws only 100"), "{msg}");
+    let msg = analyze(&format!("[{}]21", "u".repeat(100)))
+        .unwrap()
+        .reason
+        .unwrap();
+    assert!(
+        msg.contains("and 96 more land together on beat 0, which throws only 100"),
+        "{msg}"
+    );
 }
 
 /// The analysis is near-linear: the slowest patterns at the limit (long periods, big

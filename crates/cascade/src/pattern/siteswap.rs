@@ -912,7 +912,9 @@ impl Siteswap {
                 let (sum, period) = (self.throw_sum(), self.period());
                 let balls = match e {
                     InvalidSiteswap::OddSynchronousThrow { .. } => None,
-                    _ => (sum % period == 0).then(|| u32::try_from(sum / period).unwrap_or(u32::MAX)),
+                    _ => {
+                        (sum % period == 0).then(|| u32::try_from(sum / period).unwrap_or(u32::MAX))
+                    }
                 };
                 Analysis {
                     balls,
@@ -1148,9 +1150,15 @@ impl ValidSiteswap {
             if ss.synchronous {
                 // only even offsets carry landings in sync patterns
                 text.push('(');
-                counts.iter().step_by(2).for_each(|c| push_count(&mut text, c[0]));
+                counts
+                    .iter()
+                    .step_by(2)
+                    .for_each(|c| push_count(&mut text, c[0]));
                 text.push(',');
-                counts.iter().step_by(2).for_each(|c| push_count(&mut text, c[1]));
+                counts
+                    .iter()
+                    .step_by(2)
+                    .for_each(|c| push_count(&mut text, c[1]));
                 text.push(')');
             } else {
                 counts
