@@ -893,13 +893,16 @@ fn pattern_command() {
     for (args, msg) in [
         (
             vec!["pattern", "441", "--beat", "0.25", "--dwell-ratio", "0.65"],
-            "a 1 throw lasts",
+            "--dwell-ratio must be in [0, 0.498] (so that the lowest throw flies at least 1 ms)",
         ),
         (
             vec!["pattern", "432", "--beat", "0.25"],
             "not a valid pattern",
         ),
-        (vec!["pattern", "3", "--beat", "0"], "--beat must be > 0 s"),
+        (
+            vec!["pattern", "3", "--beat", "0"],
+            "--beat must be in [0.001, 10] s",
+        ),
         (
             vec!["pattern", "3", "--beat", "0.25", "--dwell-ratio", "1.2"],
             "--dwell-ratio must be in [0, 1)",
