@@ -17,13 +17,16 @@ use std::path::PathBuf;
 /// primality and orbits.
 ///
 /// Notation: async throws 0-9, a-z (a = 10); multiplex [..]; sync pairs (a,b) with x for
-/// a crossing throw and a trailing * for the mirrored repeat. Exit code 0 for a valid
-/// pattern, 1 for a well-formed but invalid one, 2 for one that cannot be parsed.
+/// a crossing throw and a trailing * for the mirrored repeat; at most 20000 characters.
+/// States count the balls landing on each coming beat with the same digits, then {36},
+/// {37}, ... from 36 on. Exit code 0 for a valid pattern, 1 for a well-formed but invalid
+/// one, 2 for one that cannot be parsed.
 ///
 /// Examples: cascade siteswap 531; cascade siteswap '(4,2x)*' --json
 #[derive(Args, Debug)]
 pub struct SiteswapArgs {
-    /// The pattern.
+    /// The pattern: at most 20000 characters. Its states count the balls landing on each
+    /// coming beat as 0-9, a-z (10-35), then {36}, {37}, ...
     #[arg(value_name = "PATTERN", allow_hyphen_values = true)]
     pub pattern: String,
 
@@ -105,7 +108,8 @@ pub fn run_siteswap(a: SiteswapArgs) -> Result<u8, UserError> {
 /// Example: cascade pattern 531 --beat 0.25 --dwell-ratio 0.5 --ball beanbag
 #[derive(Args, Debug)]
 pub struct PatternArgs {
-    /// The pattern (siteswap).
+    /// The pattern (siteswap): at most 20000 characters. Its states count the balls
+    /// landing on each coming beat as 0-9, a-z (10-35), then {36}, {37}, ...
     #[arg(value_name = "PATTERN", allow_hyphen_values = true)]
     pub pattern: String,
 
@@ -150,7 +154,21 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
     let siteswap = ValidSiteswap::parse(&a.pattern)?;
     let (timing, hands) = a.juggle.timing_and_hands()?;
     let model = a.model.model()?;
-    let juggle = Juggle::new(siteswap, timing, hands, model)?;
+    let juggle = Juggle::new(siteswap, timing, hands, model).map_err(|e| match e {
+        // the flight time and distance come from the flags: say which
+        JuggleError::Design {
+            value,
+            hand,
+            source,
+        } => UserError(format!(
+            "throw {value} from hand {hand}: {source}; the flight is {value} × --beat {} s - dwell {} s long \
+             and reaches across --hand-separation plus --catch-offset: a shorter --beat, a longer dwell \
+             or weaker drag may fly it",
+            timing.beat_s(),
+            timing.dwell_s()
+        )),
+        e => e.into(),
+    })?;
     let mut report = juggle
         .report()
         .periods(a.periods)
@@ -160,7 +178,7 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
     }
     let report = report.run().map_err(|e| match e {
         JuggleError::TooManySamples { .. } => {
-            UserError("--periods / --sample-step asks for more than 10 000 000 samples".into())
+            UserError("--periods / --sample-step asks for more than 10 000 000 ball positions (sample times × balls)".into())
         }
         e => named(e, &[(Param::SampleStep, "--sample-step")]),
     })?;

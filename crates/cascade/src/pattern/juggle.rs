@@ -49,7 +49,7 @@
 use super::siteswap::ValidSiteswap;
 use crate::design::{launch_for_time_and_distance, DesignError};
 use crate::flight::{FlightModel, Ideal, Launch, Model};
-use crate::param::{Param, ParamError, Range};
+use crate::param::{Param, ParamError, Range, PATTERN_BEAT, PATTERN_GRAVITY, PATTERN_MIN_FLIGHT_S};
 use serde::Serialize;
 use std::io::Write;
 use thiserror::Error;
@@ -60,20 +60,6 @@ pub enum JuggleError {
     /// A parameter is out of range.
     #[error("{0}")]
     Param(#[from] ParamError),
-    /// A throw's flight time is not positive with this dwell.
-    #[error("a {value} throw lasts {value}·{beat_s} s = {span_s} s, not longer than the dwell {dwell_s} s: lower the dwell below {span_s} s (dwell ratio below {max_ratio})")]
-    DwellTooLong {
-        /// Throw value.
-        value: u32,
-        /// Beat, s.
-        beat_s: f64,
-        /// value·beat, s.
-        span_s: f64,
-        /// Dwell, s.
-        dwell_s: f64,
-        /// Largest dwell ratio that works.
-        max_ratio: f64,
-    },
     /// No launch reaches a throw's catch point (or the model cannot fly it).
     #[error("throw {value} from hand {hand}: {source}")]
     Design {
@@ -84,9 +70,23 @@ pub enum JuggleError {
         /// The design failure.
         source: DesignError,
     },
+    /// A flight model gave a launch or flight that is not finite.
+    #[error("throw {value} from hand {hand}: the {model} model gives no finite launch for a flight of {flight_time_s} s over {distance_m} m")]
+    NotFinite {
+        /// Throw value.
+        value: u32,
+        /// Throwing hand.
+        hand: u8,
+        /// The model's name.
+        model: &'static str,
+        /// Flight time, s.
+        flight_time_s: f64,
+        /// Distance, m.
+        distance_m: f64,
+    },
     /// A report's periods and sample step ask for more than
-    /// [`MAX_SAMPLES`](super::report::MAX_SAMPLES) samples.
-    #[error("{periods} periods sampled every {sample_step_s} s make more than 10 000 000 samples")]
+    /// [`MAX_SAMPLES`](super::report::MAX_SAMPLES) samples (times × balls).
+    #[error("{periods} periods sampled every {sample_step_s} s make more than 10 000 000 ball positions")]
     TooManySamples {
         /// Hand periods asked for.
         periods: f64,
@@ -104,20 +104,23 @@ pub enum Dwell {
     Ratio(f64),
 }
 
-/// Beat and dwell, validated: b > 0, 0 ≤ D < 2b.
+/// Beat and dwell, validated: b in [`PATTERN_BEAT`], 0 ≤ D < 2b.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Timing {
     beat_s: f64,
     dwell_s: f64,
     vacant_s: f64,
     dwell_ratio: f64,
+    /// Whether the dwell was given as a ratio (errors name what was given).
+    #[serde(skip)]
+    ratio_given: bool,
 }
 
 impl Timing {
-    /// Beat b > 0 s ([`Param::Beat`]) and a dwell: seconds in [0, 2b) ([`Param::Dwell`])
-    /// or a ratio in [0, 1) ([`Param::DwellRatio`]).
+    /// Beat b in [`PATTERN_BEAT`] ([`Param::Beat`]) and a dwell: seconds in [0, 2b)
+    /// ([`Param::Dwell`]) or a ratio in [0, 1) ([`Param::DwellRatio`]).
     pub fn new(beat_s: f64, dwell: Dwell) -> Result<Self, ParamError> {
-        let beat_s = Param::Beat.check(beat_s)?;
+        let beat_s = Param::Beat.check_in(beat_s, PATTERN_BEAT)?;
         let cycle = 2.0 * beat_s;
         let dwell_s = match dwell {
             Dwell::Seconds(d) => {
@@ -130,6 +133,31 @@ impl Timing {
             dwell_s,
             vacant_s: cycle - dwell_s,
             dwell_ratio: dwell_s / cycle,
+            ratio_given: matches!(dwell, Dwell::Ratio(_)),
+        })
+    }
+
+    /// Whether a throw of `value` ≥ 1 beats flies at least [`PATTERN_MIN_FLIGHT_S`];
+    /// if not, the dwell (or dwell ratio, as it was given) is out of the range that lets
+    /// it: D ≤ value·b - F_min.
+    pub fn check_flies(&self, value: u32) -> Result<(), ParamError> {
+        if self.flight_time_s(value) >= PATTERN_MIN_FLIGHT_S {
+            return Ok(());
+        }
+        let max_s = (value as f64 * self.beat_s - PATTERN_MIN_FLIGHT_S).max(0.0);
+        let because = "so that the lowest throw flies at least 1 ms";
+        Err(if self.ratio_given {
+            ParamError {
+                parameter: Param::DwellRatio,
+                value: self.dwell_ratio,
+                range: Range::new(0.0, true, max_s / (2.0 * self.beat_s), true).because(because),
+            }
+        } else {
+            ParamError {
+                parameter: Param::Dwell,
+                value: self.dwell_s,
+                range: Range::new(0.0, true, max_s, true).because(because),
+            }
         })
     }
 
@@ -346,13 +374,19 @@ impl<M: FlightModel> Juggle<M> {
         hands: Hands,
         model: M,
     ) -> Result<Self, JuggleError> {
-        let ideal = Ideal::new(model.gravity_m_s2()).map_err(|e| JuggleError::Design {
+        let g = Param::Gravity.check_in(model.gravity_m_s2(), PATTERN_GRAVITY)?;
+        let ideal = Ideal::new(g).map_err(|e| JuggleError::Design {
             value: 0,
             hand: 0,
             source: e.into(),
         })?;
         let placed = siteswap.placed_throws();
+        // the lowest throw bounds the dwell (every flight at least PATTERN_MIN_FLIGHT_S)
+        if let Some(v) = placed.iter().map(|p| p.value).filter(|&v| v > 0).min() {
+            timing.check_flies(v)?;
+        }
         let mut plans = Vec::with_capacity(placed.len());
+        let mut designed = std::collections::HashMap::new();
         for p in placed {
             if p.value == 0 {
                 plans.push(ThrowPlan {
@@ -376,24 +410,24 @@ impl<M: FlightModel> Juggle<M> {
                 continue;
             }
             let f = timing.flight_time_s(p.value);
-            if f <= 0.0 {
-                let span = p.value as f64 * timing.beat_s;
-                return Err(JuggleError::DwellTooLong {
-                    value: p.value,
-                    beat_s: timing.beat_s,
-                    span_s: span,
-                    dwell_s: timing.dwell_s,
-                    max_ratio: span / (2.0 * timing.beat_s),
-                });
-            }
             let dx = hands.catch_x(p.land_hand) - hands.throw_x(p.hand);
             let err = |e| JuggleError::Design {
                 value: p.value,
                 hand: p.hand,
                 source: e,
             };
-            let d = launch_for_time_and_distance(&model, f, dx.abs()).map_err(err)?;
-            let di = launch_for_time_and_distance(&ideal, f, dx.abs()).map_err(err)?;
+            // a launch depends only on the value and the distance (at most 36 · 2 of
+            // them), so each is designed once however long the pattern
+            let key = (p.value, dx.abs().to_bits());
+            let (d, di) = match designed.get(&key) {
+                Some(&pair) => pair,
+                None => {
+                    let d = launch_for_time_and_distance(&model, f, dx.abs()).map_err(err)?;
+                    let di = launch_for_time_and_distance(&ideal, f, dx.abs()).map_err(err)?;
+                    designed.insert(key, (d, di));
+                    (d, di)
+                }
+            };
             plans.push(ThrowPlan {
                 angle_correction_deg: d.launch.angle_deg() - di.launch.angle_deg(),
                 angle_deg: d.launch.angle_deg(),
@@ -413,6 +447,28 @@ impl<M: FlightModel> Juggle<M> {
                 value: p.value,
                 launch: Some(d.launch),
             });
+            let plan = &plans[plans.len() - 1];
+            let finite = [
+                plan.angle_deg,
+                plan.apex_height_m,
+                plan.ideal_angle_deg,
+                plan.ideal_speed_m_s,
+                plan.residual,
+                plan.speed_correction_percent,
+                plan.speed_m_s,
+                plan.angle_correction_deg,
+            ]
+            .iter()
+            .all(|x| x.is_finite());
+            if !finite {
+                return Err(JuggleError::NotFinite {
+                    value: p.value,
+                    hand: p.hand,
+                    model: model.name(),
+                    flight_time_s: f,
+                    distance_m: dx.abs(),
+                });
+            }
         }
         Ok(Self {
             siteswap,
@@ -487,21 +543,35 @@ impl<M: FlightModel> Juggle<M> {
             std::collections::HashMap::new();
         let mut next_ball = 0u32;
         let mut segs = Vec::new();
-        // flight table per plan: samples for Hermite interpolation
-        let tables: Vec<Option<std::sync::Arc<FlightTable>>> = self
-            .plans
-            .iter()
-            .map(|p| match p.launch {
-                Some(l) => FlightTable::new(&self.model, &l, p.flight_time_s)
-                    .map(|t| Some(std::sync::Arc::new(t)))
-                    .map_err(|e| JuggleError::Design {
-                        value: p.value,
-                        hand: p.hand,
-                        source: e.into(),
-                    }),
-                None => Ok(None),
-            })
-            .collect::<Result<_, _>>()?;
+        // flight table per plan: samples for Hermite interpolation, one per distinct
+        // launch (plans of the same value and distance share it)
+        let mut made: std::collections::HashMap<(u32, u64), std::sync::Arc<FlightTable>> =
+            std::collections::HashMap::new();
+        let mut tables: Vec<Option<std::sync::Arc<FlightTable>>> =
+            Vec::with_capacity(self.plans.len());
+        for p in &self.plans {
+            let Some(l) = p.launch else {
+                tables.push(None);
+                continue;
+            };
+            let key = (p.value, p.distance_m.abs().to_bits());
+            let table = match made.get(&key) {
+                Some(t) => t.clone(),
+                None => {
+                    let t = FlightTable::new(&self.model, &l, p.flight_time_s).map_err(|e| {
+                        JuggleError::Design {
+                            value: p.value,
+                            hand: p.hand,
+                            source: e.into(),
+                        }
+                    })?;
+                    let t = std::sync::Arc::new(t);
+                    made.insert(key, t.clone());
+                    t
+                }
+            };
+            tables.push(Some(table));
+        }
         for rep in 0..(reps_before + reps_after) {
             let base = first_beat + (rep * hp) as i64;
             for (i, p) in placed.iter().enumerate() {
@@ -692,9 +762,10 @@ impl Simulation {
     /// Samples of every ball at t = 0, dt, 2dt, … ≤ duration, in time then ball order.
     pub fn samples(&self) -> Vec<BallSample> {
         let mut out = Vec::new();
-        for t in self.sample_times() {
-            self.samples_at(t, &mut out);
-        }
+        let _ = self.sweep(|here| {
+            out.extend_from_slice(here);
+            Ok::<(), std::convert::Infallible>(())
+        });
         out
     }
 
@@ -704,13 +775,24 @@ impl Simulation {
         (0..=n).map(|i| i as f64 * self.dt_s)
     }
 
-    /// Appends every ball's sample at `t`, in ball order.
-    fn samples_at(&self, t: f64, out: &mut Vec<BallSample>) {
-        let mut here: Vec<BallSample> = self
-            .segments
-            .iter()
-            .filter(|s| s.start_s <= t && t < s.end_s)
-            .map(|s| {
+    /// Calls `f` with every ball's sample at each sample time in turn, in ball order
+    /// (where two segments of a ball hold t, the one made first). One sweep over the
+    /// segments sorted by start: a time costs the segments alive then, not all of them.
+    fn sweep<E>(&self, mut f: impl FnMut(&[BallSample]) -> Result<(), E>) -> Result<(), E> {
+        let segs = &self.segments;
+        let mut order: Vec<usize> = (0..segs.len()).collect();
+        order.sort_by(|&a, &b| segs[a].start_s.total_cmp(&segs[b].start_s));
+        let (mut next, mut alive, mut here) = (0, Vec::new(), Vec::new());
+        for t in self.sample_times() {
+            while next < order.len() && segs[order[next]].start_s <= t {
+                alive.push(order[next]);
+                next += 1;
+            }
+            alive.retain(|&i| t < segs[i].end_s);
+            alive.sort_unstable();
+            here.clear();
+            here.extend(alive.iter().map(|&i| {
+                let s = &segs[i];
                 let (x, y) = s.position(t);
                 BallSample {
                     t_s: t,
@@ -719,11 +801,12 @@ impl Simulation {
                     y_m: y,
                     in_flight: matches!(s.kind, SegmentKind::Flight { .. }),
                 }
-            })
-            .collect();
-        here.sort_by_key(|s| s.ball);
-        here.dedup_by_key(|s| s.ball);
-        out.extend(here);
+            }));
+            here.sort_by_key(|s: &BallSample| s.ball);
+            here.dedup_by_key(|s| s.ball);
+            f(&here)?;
+        }
+        Ok(())
     }
 
     /// Writes the samples as CSV: a header `t_s,ball,x_m,y_m,state`, then one row per
@@ -732,11 +815,8 @@ impl Simulation {
     pub fn write_csv<W: Write>(&self, mut w: W) -> std::io::Result<()> {
         let (mut bt, mut bx, mut by) = (ryu::Buffer::new(), ryu::Buffer::new(), ryu::Buffer::new());
         writeln!(w, "t_s,ball,x_m,y_m,state")?;
-        let mut here = Vec::new();
-        for t in self.sample_times() {
-            here.clear();
-            self.samples_at(t, &mut here);
-            for s in &here {
+        self.sweep(|here| {
+            for s in here {
                 writeln!(
                     w,
                     "{},{},{},{},{}",
@@ -747,8 +827,8 @@ impl Simulation {
                     if s.in_flight { "in_flight" } else { "in_hand" }
                 )?;
             }
-        }
-        Ok(())
+            Ok(())
+        })
     }
 
     /// Number of balls.
@@ -765,9 +845,17 @@ impl Simulation {
             .iter()
             .filter(|s| matches!(s.kind, SegmentKind::Flight { .. }))
             .collect();
+        // flights are made in time order; sorted by start (stably, so ties keep that
+        // order), a flight meets only the ones that start before it ends: the scan
+        // costs the flights times the balls aloft together, not the flights squared
+        let mut flights = flights;
+        flights.sort_by(|a, b| a.start_s.total_cmp(&b.start_s));
         let mut best: Option<Approach> = None;
         for (i, a) in flights.iter().enumerate() {
             for b in &flights[i + 1..] {
+                if b.start_s >= a.end_s.min(self.duration_s) {
+                    break;
+                }
                 if a.ball == b.ball {
                     continue;
                 }
@@ -778,16 +866,19 @@ impl Simulation {
                 if hi <= lo {
                     continue;
                 }
-                let dist = |t: f64| {
+                // the search compares squared distances (no square root); the distance
+                // itself is taken once, at the end
+                let dist2 = |t: f64| {
                     let (p, q) = (a.position(t), b.position(t));
-                    (p.0 - q.0).hypot(p.1 - q.1)
+                    let (dx, dy) = (p.0 - q.0, p.1 - q.1);
+                    dx * dx + dy * dy
                 };
                 let n = 200usize;
                 let h = (hi - lo) / n as f64;
-                let (mut tm, mut dm) = (lo, dist(lo));
+                let (mut tm, mut dm) = (lo, dist2(lo));
                 for k in 1..=n {
                     let t = lo + k as f64 * h;
-                    let d = dist(t);
+                    let d = dist2(t);
                     if d < dm {
                         dm = d;
                         tm = t;
@@ -799,16 +890,17 @@ impl Simulation {
                 for _ in 0..60 {
                     let c = x1 - phi * (x1 - x0);
                     let d = x0 + phi * (x1 - x0);
-                    if dist(c) < dist(d) {
+                    if dist2(c) < dist2(d) {
                         x1 = d;
                     } else {
                         x0 = c;
                     }
                 }
                 let t = 0.5 * (x0 + x1);
-                let (d, t) = if dist(t) < dm { (dist(t), t) } else { (dm, tm) };
+                let t = if dist2(t) < dm { t } else { tm };
+                let (p, q) = (a.position(t), b.position(t));
+                let d = (p.0 - q.0).hypot(p.1 - q.1);
                 if best.is_none_or(|bst| d < bst.distance_m) {
-                    let (p, q) = (a.position(t), b.position(t));
                     best = Some(Approach {
                         distance_m: d,
                         t_s: t,
