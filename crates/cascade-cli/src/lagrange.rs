@@ -6,7 +6,7 @@ use crate::UserError;
 use cascade::integrate::{Direction, Settings};
 use cascade::lagrange::expr::{parse_condition, window, ExprError};
 use cascade::lagrange::{
-    accelerations, simulate, ExprSystem, PointBall, RunSettings, MAX_COORDINATES,
+    accelerations, simulate, ExprSystem, LagrangeError, PointBall, RunSettings, MAX_COORDINATES,
 };
 use cascade::param::Param;
 use clap::{Args, ValueEnum};
@@ -309,12 +309,6 @@ pub fn run(a: LagrangeArgs) -> Result<(), UserError> {
     // The library's ranges, reported under these flags (flags::FLAGS).
     let t_end = Param::EndTime.check(a.t_end)?;
     let step = Param::SampleStep.check(a.step)?;
-    if t_end / step > 1e7 {
-        return Err(UserError(format!(
-            "--t-end / --step asks for {} samples; at most 10 000 000",
-            (t_end / step) as u64
-        )));
-    }
     let names = ExprSystem::names(&coords, &params);
     let cond = a
         .until
@@ -354,7 +348,14 @@ pub fn run(a: LagrangeArgs) -> Result<(), UserError> {
             .with_tolerance(a.tolerance, a.tolerance)
             .map_err(|e| named(e, TOLERANCE_FLAG))?,
     };
-    let tr = simulate(&sys, &q0, &qd0, settings, event)?;
+    let tr = simulate(&sys, &q0, &qd0, settings, event).map_err(|e| match e {
+        e @ LagrangeError::TooManySamples { .. } => UserError(e.to_string().replacen(
+            "t_end / sample_dt",
+            &format!("--t-end {t_end:?} / --step {step:?}"),
+            1,
+        )),
+        e => e.into(),
+    })?;
     if let Some(e) = eval_error.borrow_mut().take() {
         return Err(expr_error("--until", a.until.as_deref().unwrap_or(""), e));
     }

@@ -170,7 +170,7 @@ pub struct MonteCarloArgs {
     pub shard: Option<String>,
 
     /// Write the result (a run's or a sweep's JSON) to this file as well, or the shard
-    /// document instead of stdout; whole or not at all.
+    /// document instead of stdout; whole or not at all ("-" is stdout).
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
 
@@ -373,14 +373,14 @@ fn write_plot(path: &Path, fig: &Figure) -> Result<(), UserError> {
 
 fn emit_text(text: &str, output: Option<&Path>) -> Result<(), UserError> {
     match output {
-        Some(p) => {
+        Some(p) if p.as_os_str() != "-" => {
             let mut f = AtomicFile::create(p)?;
             f.writer()
                 .write_all(text.as_bytes())
                 .map_err(|e| UserError(format!("cannot write {}: {e}", p.display())))?;
             f.commit()
         }
-        None => {
+        _ => {
             outln!("{}", text.trim_end_matches('\n'));
             Ok(())
         }

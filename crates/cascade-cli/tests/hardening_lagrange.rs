@@ -245,3 +245,22 @@ fn item13_the_last_sample_at_t_end_is_written() {
         );
     }
 }
+
+/// Bounded memory (the "every count bounded"): a run whose trajectory would keep
+/// more than 2·10⁷ numbers is refused at once, naming both flags and the limit, whatever
+/// the number of coordinates: 1e6 s at 0.01 s is 10⁸ + 2 samples of 3 numbers.
+#[test]
+fn a_trajectory_too_long_to_keep_is_refused() {
+    let out = lagrange(
+        "0.5*x_dot^2",
+        &["--t-end", "1000000", "--step", "0.01", "--format", "csv"],
+    );
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--t-end 1000000.0 / --step 0.01 asks for 100000002 samples"),
+        "{err}"
+    );
+    assert!(err.contains("at most 20000000 are kept"), "{err}");
+    assert!(out.stdout.is_empty());
+}

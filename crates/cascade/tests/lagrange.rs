@@ -8,7 +8,7 @@ use cascade::flight::{FlightModel, Ideal, Launch, LinearDrag, QuadraticDrag};
 use cascade::integrate::{Direction, Settings};
 use cascade::lagrange::{
     accelerations, derive, energy, simulate, ExprSystem, LagrangeError, Pendulum, PointBall,
-    PolarBall, RunSettings, System, MAX_COORDINATES,
+    PolarBall, RunSettings, System, MAX_COORDINATES, MAX_TRAJECTORY_VALUES,
 };
 use cascade::param::Param;
 use num_dual::DualNum;
@@ -425,6 +425,38 @@ fn too_many_coordinates_is_an_error() {
     );
     // The constant and the parameter's range are the same bound.
     assert_eq!(Param::Coordinates.range().max, MAX_COORDINATES as f64);
+}
+
+/// Memory is bounded: a run whose trajectory would hold more than MAX_TRAJECTORY_VALUES
+/// numbers (samples × (2n + 1)) is refused before it starts. One pendulum coordinate
+/// keeps 3 numbers a sample, so t_end / dt = 6 666 665 gives 6 666 667 samples and
+/// 20 000 001 numbers, one over the limit; an infinite count is refused the same way.
+#[test]
+fn a_trajectory_beyond_the_memory_bound_is_refused() {
+    let p = Pendulum {
+        mass_kg: 1.0,
+        length_m: 1.0,
+        gravity_m_s2: G,
+    };
+    for (t_end, dt) in [(6_666_665.0, 1.0), (1e300, 1e-300)] {
+        let settings = RunSettings {
+            t_end,
+            sample_dt: dt,
+            integrator: Settings::default(),
+        };
+        let e = simulate(&p, &[0.1], &[0.0], settings, None).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                LagrangeError::TooManySamples {
+                    values_per_sample: 3,
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+    }
+    assert_eq!(MAX_TRAJECTORY_VALUES, 20_000_000);
 }
 
 // ---- issue 11: bounded expressions, safe powers, non-finite values, the last sample ----

@@ -91,7 +91,34 @@ pub enum LagrangeError {
     /// A parameter is out of range.
     #[error("{0}")]
     Param(#[from] ParamError),
+    /// The trajectory would hold more numbers than [`MAX_TRAJECTORY_VALUES`]: samples ×
+    /// (2n + 1) values (t, q, q̇ at every sample).
+    #[error("t_end / sample_dt asks for {} samples of {values_per_sample} values (t and {coordinates} coordinates with their velocities), {} numbers; at most {} are kept", count_text(*.samples), count_text(*.samples * *.values_per_sample as f64), MAX_TRAJECTORY_VALUES)]
+    TooManySamples {
+        /// Samples asked for, t_end / sample_dt + 2 (may be infinite).
+        samples: f64,
+        /// Coordinates n.
+        coordinates: usize,
+        /// Numbers per sample, 2n + 1.
+        values_per_sample: usize,
+    },
 }
+
+/// A count that may be huge or infinite, in words.
+fn count_text(x: f64) -> String {
+    if !x.is_finite() || x > 1e300 {
+        "more than 1e300".into()
+    } else if x < 1e15 {
+        format!("{}", x.floor())
+    } else {
+        format!("about {x:.1e}")
+    }
+}
+
+/// The most numbers a [`Trajectory`] holds, samples × (2n + 1): 2·10⁷ numbers, 160 MB
+/// of f64 (under 1 GB with each sample's own allocations at n = 1); a longer run is
+/// refused before it starts rather than grown until memory runs out.
+pub const MAX_TRAJECTORY_VALUES: u64 = 20_000_000;
 
 /// A mechanical system: L, D and Q, written once for any number type.
 pub trait System {
@@ -521,6 +548,16 @@ pub fn simulate<S: System>(
     check_len(n, qd0.len())?;
     Param::EndTime.check(settings.t_end)?;
     Param::SampleStep.check(settings.sample_dt)?;
+    // the grid, the start and the final state; checked in f64 before any count is cast
+    let samples = (settings.t_end / settings.sample_dt).floor() + 2.0;
+    let values_per_sample = 2 * n + 1;
+    if !(samples * values_per_sample as f64 <= MAX_TRAJECTORY_VALUES as f64) {
+        return Err(LagrangeError::TooManySamples {
+            samples,
+            coordinates: n,
+            values_per_sample,
+        });
+    }
     run(sys, q0, qd0, settings, event)
 }
 
