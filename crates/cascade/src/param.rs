@@ -12,9 +12,9 @@
 //! use cascade::param::{Param, ParamError};
 //! let e: ParamError = Param::LaunchSpeed.check(-1.0).unwrap_err();
 //! assert_eq!(e.parameter, Param::LaunchSpeed);
-//! assert_eq!(e.to_string(), "launch speed must be > 0 m/s and finite, got -1");
+//! assert_eq!(e.to_string(), "launch speed must be in [0.000001, 100000] m/s, got -1");
 //! // A shell names its own flag instead of the parameter:
-//! assert_eq!(e.message_for("--speed"), "--speed must be > 0 m/s and finite, got -1");
+//! assert_eq!(e.message_for("--speed"), "--speed must be in [0.000001, 100000] m/s, got -1");
 //! assert_eq!(Param::LaunchSpeed.check(6.0), Ok(6.0));
 //! ```
 
@@ -158,32 +158,42 @@ macro_rules! params {
 }
 
 params! {
-    /// Gravitational acceleration g.
-    Gravity => "gravity", "m/s²", Range::above(0.0);
-    /// Launch speed u0.
-    LaunchSpeed => "launch speed", "m/s", Range::above(0.0);
-    /// Launch angle θ above the horizontal.
-    LaunchAngle => "launch angle", "degrees", Range::new(0.0, false, 90.0, true);
+    /// Gravitational acceleration g. From a 10 m asteroid (about 5e-6 m/s²) to 36 times
+    /// the Sun's surface gravity (274 m/s²): low gravity stays allowed for throws in space,
+    /// and every flight quantity (u0/g, u0²/g) stays finite.
+    Gravity => "gravity", "m/s²", Range::new(1e-6, true, 1e4, true);
+    /// Launch speed u0. A micrometre per second (slower than any throw) to 100 km/s (far
+    /// beyond any throw, beyond the Sun's escape speed at Earth's orbit, still far from
+    /// relativistic): u0²/g stays finite for every gravity.
+    LaunchSpeed => "launch speed", "m/s", Range::new(1e-6, true, 1e5, true);
+    /// Launch angle θ above the horizontal. The lower bound (a micro-degree) keeps
+    /// u0 sin θ a normal number, so the flight time is > 0 for every speed.
+    LaunchAngle => "launch angle", "degrees", Range::new(1e-6, true, 90.0, true);
     /// Horizontal launch velocity u0 cos θ.
     HorizontalVelocity => "horizontal launch velocity", "m/s", Range::at_least(0.0);
     /// Vertical launch velocity u0 sin θ.
     VerticalVelocity => "vertical launch velocity", "m/s", Range::above(0.0);
     /// Shifted time τ since release.
     ShiftedTime => "shifted time τ", "s", Range::at_least(0.0);
-    /// Linear drag rate λ.
-    LinearDrag => "linear drag rate λ", "1/s", Range::at_least(0.0);
-    /// Quadratic drag rate b.
-    QuadraticDrag => "quadratic drag rate b", "1/m", Range::at_least(0.0);
-    /// A ball's constant drag coefficient C_d.
-    DragCoefficient => "drag coefficient C_d", "", Range::at_least(0.0);
-    /// A ball's mass.
-    BallMass => "ball mass", "kg", Range::above(0.0);
-    /// A ball's radius.
-    BallRadius => "ball radius", "m", Range::above(0.0);
-    /// Air density ρ.
-    AirDensity => "air density ρ", "kg/m³", Range::above(0.0);
-    /// Air dynamic viscosity μ.
-    AirViscosity => "air viscosity μ", "Pa·s", Range::above(0.0);
+    /// Linear drag rate λ. Up to 1e6 1/s: Stokes drag 6πμr/m of a micrometre dust grain
+    /// in air is about 1e5 1/s.
+    LinearDrag => "linear drag rate λ", "1/s", Range::new(0.0, true, 1e6, true);
+    /// Quadratic drag rate b = ρ C_d A/(2m). Up to 1e4 1/m: a micrometre grain in Venus's
+    /// air (65 kg/m³) has about 1e4; a juggling ball in air 0.01.
+    QuadraticDrag => "quadratic drag rate b", "1/m", Range::new(0.0, true, 1e4, true);
+    /// A ball's constant drag coefficient C_d. Up to 100: bluff shapes have about 2, and
+    /// the large C_d of slow, creeping flow belongs to the Reynolds-dependent law.
+    DragCoefficient => "drag coefficient C_d", "", Range::new(0.0, true, 100.0, true);
+    /// A ball's mass: a microgram to a tonne.
+    BallMass => "ball mass", "kg", Range::new(1e-9, true, 1e3, true);
+    /// A ball's radius: a micrometre to 10 m.
+    BallRadius => "ball radius", "m", Range::new(1e-6, true, 10.0, true);
+    /// Air density ρ: from a near-vacuum (1e-9 kg/m³, the thermosphere at 300 km) to
+    /// water (1000 kg/m³); Venus's surface air is 65.
+    AirDensity => "air density ρ", "kg/m³", Range::new(1e-9, true, 1e3, true);
+    /// Air dynamic viscosity μ: from rarefied gases (1e-7 Pa·s) to 1e3 Pa·s (honey is
+    /// about 10).
+    AirViscosity => "air viscosity μ", "Pa·s", Range::new(1e-7, true, 1e3, true);
     /// Number of balls n.
     Balls => "number of balls", "", Range::at_least(1.0).whole();
     /// Rhythm period T = n·beat.
@@ -313,8 +323,19 @@ impl ParamError {
         format!(
             "{name} must be {}, got {}",
             self.range.describe(self.parameter.unit()),
-            self.value
+            short_number(self.value)
         )
+    }
+}
+
+/// `v` as the shortest round-trip decimal, in exponent form when plain digits would be
+/// long (1e308 is "1e308", not 309 digits).
+pub fn short_number(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
     }
 }
 
@@ -326,10 +347,11 @@ mod tests {
     #[test]
     fn ranges_in_words() {
         let cases = [
-            (Param::Gravity.range(), "m/s²", "> 0 m/s² and finite"),
-            (Param::QuadraticDrag.range(), "1/m", ">= 0 1/m and finite"),
-            (Param::DragCoefficient.range(), "", ">= 0 and finite"),
-            (Param::LaunchAngle.range(), "degrees", "in (0, 90] degrees"),
+            (Param::Gravity.range(), "m/s²", "in [0.000001, 10000] m/s²"),
+            (Param::QuadraticDrag.range(), "1/m", "in [0, 10000] 1/m"),
+            (Param::DragCoefficient.range(), "", "in [0, 100]"),
+            (Param::LaunchAngle.range(), "degrees", "in [0.000001, 90] degrees"),
+            (Param::FlightTime.range(), "s", "> 0 s and finite"),
             (Param::Balls.range(), "", "a whole number >= 1"),
             (Param::Threads.range(), "", "in [1, 4096]"),
             (Param::SpeedAngleCorrelation.range(), "", "in (-1, 1)"),
@@ -354,6 +376,7 @@ mod tests {
     fn contains_respects_ends_and_finiteness() {
         let a = Param::LaunchAngle.range();
         assert!(!a.contains(0.0) && a.contains(90.0) && !a.contains(90.000001));
+        assert!(!a.contains(1e-7) && a.contains(1e-6));
         assert!(!Param::LaunchSpeed.range().contains(f64::INFINITY));
         assert!(!Param::LaunchSpeed.range().contains(f64::NAN));
         assert!(!Param::Balls.range().contains(2.5) && Param::Balls.range().contains(3.0));

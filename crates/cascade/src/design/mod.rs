@@ -74,6 +74,29 @@ fn check_angle(a: f64) -> Result<f64, DesignError> {
     Ok(crate::flight::check_angle_rad(a)?)
 }
 
+/// A launch the search or a closed form asks for, where a speed or angle outside its
+/// range means that no allowed launch reaches the target (the error names the target,
+/// not the internal launch).
+fn inner_launch(l: Result<Launch, FlightError>, what: impl Fn() -> String) -> Result<Launch, DesignError> {
+    l.map_err(|e| match e {
+        FlightError::Param(p)
+            if matches!(
+                p.parameter,
+                Param::LaunchSpeed
+                    | Param::LaunchAngle
+                    | Param::HorizontalVelocity
+                    | Param::VerticalVelocity
+            ) =>
+        {
+            DesignError::Unreachable {
+                what: what(),
+                why: format!("it needs a launch outside the allowed ones ({p})"),
+            }
+        }
+        e => e.into(),
+    })
+}
+
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
 }
@@ -87,8 +110,9 @@ pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
     let t = check_time(target_s)?;
     let th = check_angle(angle_rad)?;
     let sin = th.sin();
+    let what = || format!("a flight time of {t} s at {}°", th.to_degrees());
     if let Some(vy) = model.vertical_speed_for_flight_time(t) {
-        let launch = Launch::new(vy / sin, th)?;
+        let launch = inner_launch(Launch::new(vy / sin, th), what)?;
         let flight = model.flight(&launch)?;
         return Ok(Design {
             launch,
@@ -98,8 +122,8 @@ pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
         });
     }
     let g = model.gravity_m_s2();
-    let tf = |u: f64| -> Result<f64, FlightError> {
-        Ok(model.flight(&Launch::new(u, th)?)?.flight_time_s - t)
+    let tf = |u: f64| -> Result<f64, DesignError> {
+        Ok(model.flight(&inner_launch(Launch::new(u, th), what)?)?.flight_time_s - t)
     };
     // Drag only shortens the flight: the ideal speed flies too short, so it brackets from below.
     let lo = g * t / (2.0 * sin);
@@ -111,7 +135,7 @@ pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
         hi *= 2.0;
         if hi > 1e5 {
             return Err(DesignError::Unreachable {
-                what: format!("a flight time of {t} s at {}°", th.to_degrees()),
+                what: what(),
                 why: "even 100 km/s falls short: the drag is too strong".into(),
             });
         }
@@ -130,13 +154,13 @@ pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
         })
         .map(|r| (r.x, r.evaluations));
     if let Some(e) = err {
-        return Err(e.into());
+        return Err(e);
     }
     let (u, n) = root.ok_or_else(|| DesignError::Unreachable {
         what: format!("a flight time of {t} s"),
         why: "the root search failed".into(),
     })?;
-    let launch = Launch::new(u, th)?;
+    let launch = inner_launch(Launch::new(u, th), what)?;
     let flight = model.flight(&launch)?;
     Ok(Design {
         launch,
@@ -162,7 +186,7 @@ pub fn launch_for_time_and_distance<M: FlightModel + ?Sized>(
         model.vertical_speed_for_flight_time(t),
         model.horizontal_speed_for_range(t, distance_m),
     ) {
-        let launch = Launch::from_components(vx, vy)?;
+        let launch = inner_launch(Launch::from_components(vx, vy), what)?;
         let flight = model.flight(&launch)?;
         return Ok(Design {
             launch,
@@ -173,7 +197,7 @@ pub fn launch_for_time_and_distance<M: FlightModel + ?Sized>(
     }
     let g = model.gravity_m_s2();
     let fly = |vx: f64, vy: f64| -> Result<(f64, f64), DesignError> {
-        let f = model.flight(&Launch::from_components(vx, vy)?)?;
+        let f = model.flight(&inner_launch(Launch::from_components(vx, vy), what)?)?;
         Ok((f.flight_time_s / t - 1.0, f.range_m / distance_m - 1.0))
     };
     let (mut vx, mut vy) = (distance_m / t, 0.5 * g * t);
@@ -207,7 +231,7 @@ pub fn launch_for_time_and_distance<M: FlightModel + ?Sized>(
         vy = ny;
         res = fly(vx, vy)?;
         if res.0.abs().max(res.1.abs()) < 1e-13 || step < 1e-15 {
-            let launch = Launch::from_components(vx, vy)?;
+            let launch = inner_launch(Launch::from_components(vx, vy), what)?;
             let flight = model.flight(&launch)?;
             let residual = rel(flight.flight_time_s, t).max(rel(flight.range_m, distance_m));
             if residual > 1e-12 {

@@ -20,7 +20,7 @@
 
 use super::quadratic::{integrate_flight, integrate_state};
 use super::{
-    check_gravity, check_tau, Flight, FlightError, FlightModel, Launch, QuadraticDrag,
+    check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Launch, QuadraticDrag,
     QuadraticMethod, State,
 };
 use crate::integrate::{OdeSystem, Settings};
@@ -48,12 +48,18 @@ impl DragCoefficient {
 
 /// Morrison's (2013) sphere drag correlation C_d(Re), Re > 0.
 pub fn morrison_2013(re: f64) -> f64 {
+    24.0 / re + morrison_beyond_stokes(re)
+}
+
+/// Morrison's C_d(Re) without its Stokes term 24/Re: finite for every Re ≥ 0 (the
+/// third term is written as x^0.06/(1 + x^8), x = Re/2.63e5, which is x^-7.94/(1 + x^-8)
+/// without the infinities of x^-7.94 at small Re).
+fn morrison_beyond_stokes(re: f64) -> f64 {
     let r5 = re / 5.0;
     let rc = re / 2.63e5;
     let r6 = re / 1e6;
-    24.0 / re
-        + 2.6 * r5 / (1.0 + r5.powf(1.52))
-        + 0.411 * rc.powf(-7.94) / (1.0 + rc.powf(-8.0))
+    2.6 * r5 / (1.0 + r5.powf(1.52))
+        + 0.411 * rc.powf(0.06) / (1.0 + rc.powf(8.0))
         + 0.25 * r6 / (1.0 + r6)
 }
 
@@ -150,6 +156,21 @@ impl Ball {
         air.density_kg_m3 * speed_m_s * 2.0 * self.radius_m / air.viscosity_pa_s
     }
 
+    /// The drag deceleration per unit velocity, b(v)·v (1/s), at speed v ≥ 0: with
+    /// Morrison's law the Stokes part 24/Re·v = 12μ/(ρr) is taken exactly, so it stays
+    /// finite as v → 0 (where 24/Re alone overflows).
+    fn drag_per_s(&self, air: &Air, speed_m_s: f64) -> f64 {
+        let k = air.density_kg_m3 * self.area_m2() / (2.0 * self.mass_kg);
+        match self.drag {
+            DragCoefficient::Constant(cd) => k * cd * speed_m_s,
+            DragCoefficient::Morrison2013 => {
+                let re = self.reynolds(air, speed_m_s);
+                k * (12.0 * air.viscosity_pa_s / (air.density_kg_m3 * self.radius_m)
+                    + morrison_beyond_stokes(re) * speed_m_s)
+            }
+        }
+    }
+
     /// Quadratic drag rate b = ρ C_d A / (2m) at speed v (m/s), 1/m.
     pub fn drag_rate_per_m(&self, air: &Air, speed_m_s: f64) -> f64 {
         let cd = self.drag.at(self.reynolds(air, speed_m_s));
@@ -176,13 +197,8 @@ struct ReynoldsRhs {
 
 impl OdeSystem<[f64; 4]> for ReynoldsRhs {
     fn rhs(&self, _t: f64, y: &[f64; 4]) -> [f64; 4] {
-        let sp = (y[2] * y[2] + y[3] * y[3]).sqrt();
-        let b = if sp > 0.0 {
-            self.ball.drag_rate_per_m(&self.air, sp)
-        } else {
-            0.0
-        };
-        let d = b * sp;
+        let sp = y[2].hypot(y[3]);
+        let d = self.ball.drag_per_s(&self.air, sp);
         [y[2], y[3], -d * y[2], -self.g - d * y[3]]
     }
 }
@@ -192,6 +208,11 @@ impl BallDrag {
     pub fn new(gravity_m_s2: f64, ball: Ball, air: Air) -> Result<Self, FlightError> {
         let ball = Ball::new(ball.mass_kg, ball.radius_m, ball.drag)?;
         let air = Air::new(air.density_kg_m3, air.viscosity_pa_s)?;
+        if let DragCoefficient::Constant(_) = ball.drag {
+            // The ball and the air make a quadratic drag rate, which must lie in its range
+            // (a microgram ball of 10 m radius would not fly).
+            Param::QuadraticDrag.check(ball.drag_rate_per_m(&air, 1.0))?;
+        }
         Ok(Self {
             gravity_m_s2: check_gravity(gravity_m_s2)?,
             ball,
@@ -290,7 +311,12 @@ impl FlightModel for BallDrag {
     fn flight(&self, launch: &Launch) -> Result<Flight, FlightError> {
         match self.as_quadratic() {
             Some(q) => q.flight(launch),
-            None => integrate_flight(&self.rhs(), launch, self.gravity_m_s2, self.settings),
+            None => {
+                let b = self.drag_rate_per_m(launch.speed_m_s());
+                let f =
+                    integrate_flight(&self.rhs(), launch, self.gravity_m_s2, b, self.settings)?;
+                sane_flight(self, Some((Param::QuadraticDrag, b)), launch, f)
+            }
         }
     }
 }

@@ -1025,8 +1025,9 @@ mod tests {
             assert_eq!(
                 e.to_string(),
                 format!(
-                    "hodograph tolerance must be {}, got {bad}",
-                    Param::HodographTolerance.range().describe("")
+                    "hodograph tolerance must be {}, got {}",
+                    Param::HodographTolerance.range().describe(""),
+                    crate::param::short_number(bad)
                 )
             );
         }

@@ -29,7 +29,7 @@ use super::series::{
     e_offset, expm1_minus_x, lambert_w0_from_branch, log_ratios, omega_over_eps_small,
     OMEGA_SERIES_MAX,
 };
-use super::{check_gravity, check_tau, Flight, FlightError, FlightModel, Launch, State};
+use super::{check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Launch, State};
 use crate::param::Param;
 
 /// Projectile with linear drag rate λ (1/s).
@@ -111,7 +111,8 @@ impl FlightModel for LinearDrag {
         let vx_land = vx0 * (1.0 - omega) / (1.0 + eps);
         let vy_land = vy0 * ratio; // magnitude, downward
         let (h_ratio, t_ratio) = log_ratios(eps);
-        Ok(Flight {
+        let drag = Some((Param::LinearDrag, self.rate_per_s));
+        sane_flight(self, drag, launch, Flight {
             flight_time_s,
             apex_time_s: t_up * t_ratio,
             apex_height_m: vy0 * t_up * h_ratio,

@@ -64,6 +64,118 @@ pub enum FlightError {
         /// How long was searched, s.
         searched_s: f64,
     },
+    /// Every parameter is inside its range, but this combination of them cannot be
+    /// computed to finite, physically consistent numbers by this model (an extreme
+    /// drag at an extreme speed, say): refused rather than reported wrong.
+    #[error("{}", self.unresolved_message())]
+    Unresolved {
+        /// The model's name.
+        model: &'static str,
+        /// Launch speed u0, m/s.
+        speed_m_s: f64,
+        /// Launch angle θ, degrees.
+        angle_deg: f64,
+        /// Gravity g, m/s².
+        gravity_m_s2: f64,
+        /// The drag parameter and its value, where the model has one.
+        drag: Option<(Param, f64)>,
+        /// What came out wrong ("the flight time is not finite").
+        what: &'static str,
+    },
+}
+
+impl FlightError {
+    fn unresolved_message(&self) -> String {
+        let FlightError::Unresolved {
+            model,
+            speed_m_s,
+            angle_deg,
+            gravity_m_s2,
+            drag,
+            what,
+        } = self
+        else {
+            return String::new();
+        };
+        let n = crate::param::short_number;
+        let drag = drag
+            .map(|(p, v)| format!(", {} {} {}", p.name(), n(v), p.unit()))
+            .unwrap_or_default();
+        format!(
+            "the {model} model cannot fly this combination finitely ({what}): launch speed {} m/s \
+             at {}°, gravity {} m/s²{drag}",
+            n(*speed_m_s),
+            n(*angle_deg),
+            n(*gravity_m_s2),
+        )
+    }
+}
+
+/// Relative slack on the physical bounds of a computed flight (drag only slows and
+/// shortens): the accuracy of the slowest method, far above rounding.
+const SANE_SLACK: f64 = 1e-9;
+
+/// A computed flight, checked: every quantity finite, flight time > 0, apex time in
+/// [0, T], apex height and range ≥ 0, the landing no faster than the launch and the
+/// flight no longer or higher than without air (within [`SANE_SLACK`], then clamped to
+/// the bound). Otherwise the typed [`FlightError::Unresolved`] naming the parameters.
+pub(crate) fn sane_flight(
+    model: &dyn FlightModel,
+    drag: Option<(Param, f64)>,
+    launch: &Launch,
+    f: Flight,
+) -> Result<Flight, FlightError> {
+    let g = model.gravity_m_s2();
+    let (u0, vy) = (launch.speed_m_s(), launch.vy_m_s());
+    let fail = |what: &'static str| FlightError::Unresolved {
+        model: model.name(),
+        speed_m_s: u0,
+        angle_deg: launch.angle_deg(),
+        gravity_m_s2: g,
+        drag,
+        what,
+    };
+    let values = [
+        f.flight_time_s,
+        f.apex_time_s,
+        f.apex_height_m,
+        f.range_m,
+        f.landing_speed_m_s,
+        f.landing_angle_rad,
+    ];
+    if values.iter().any(|v| !v.is_finite()) {
+        return Err(fail("a flight quantity is not finite"));
+    }
+    let hi = 1.0 + SANE_SLACK;
+    let ideal_t = 2.0 * vy / g;
+    if !(f.flight_time_s > 0.0) || f.flight_time_s > ideal_t * hi {
+        return Err(fail("the flight time is not in (0, the time without air]"));
+    }
+    if !(f.apex_time_s > 0.0 && f.apex_time_s <= f.flight_time_s) {
+        return Err(fail("the apex time is not in (0, the flight time]"));
+    }
+    let ideal_h = vy * vy / (2.0 * g);
+    if f.apex_height_m < 0.0 || f.apex_height_m > ideal_h * hi {
+        return Err(fail("the apex height is not in [0, the height without air]"));
+    }
+    let ideal_r = 2.0 * launch.vx_m_s() * vy / g;
+    if f.range_m < 0.0 || f.range_m > ideal_r * hi {
+        return Err(fail("the range is not in [0, the range without air]"));
+    }
+    if f.landing_speed_m_s < 0.0 || f.landing_speed_m_s > u0 * hi {
+        return Err(fail("the landing speed is not in [0, the launch speed]"));
+    }
+    if !(0.0..=std::f64::consts::FRAC_PI_2 * hi).contains(&f.landing_angle_rad) {
+        return Err(fail("the landing angle is not in [0°, 90°]"));
+    }
+    Ok(Flight {
+        flight_time_s: f.flight_time_s.min(ideal_t),
+        apex_time_s: f.apex_time_s,
+        apex_height_m: f.apex_height_m.min(ideal_h),
+        range_m: f.range_m.min(ideal_r),
+        landing_speed_m_s: f.landing_speed_m_s.min(u0),
+        landing_angle_rad: f.landing_angle_rad.min(std::f64::consts::FRAC_PI_2),
+    })
 }
 
 pub(crate) fn check_gravity(g: f64) -> Result<f64, FlightError> {
@@ -73,7 +185,13 @@ pub(crate) fn check_gravity(g: f64) -> Result<f64, FlightError> {
 /// A launch angle in radians, checked against [`Param::LaunchAngle`]'s range (which is in
 /// degrees: (0°, 90°]).
 pub(crate) fn check_angle_rad(angle_rad: f64) -> Result<f64, ParamError> {
-    if angle_rad.is_finite() && angle_rad > 0.0 && angle_rad <= std::f64::consts::FRAC_PI_2 {
+    if angle_rad.is_finite()
+        && angle_rad > 0.0
+        && angle_rad <= std::f64::consts::FRAC_PI_2
+        && Param::LaunchAngle
+            .range()
+            .contains(angle_rad.to_degrees().min(90.0))
+    {
         Ok(angle_rad)
     } else {
         Err(ParamError {
@@ -457,15 +575,19 @@ mod tests {
         let e = Launch::from_degrees(6.0, 97.0).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "launch angle must be in (0, 90] degrees, got 97"
+            "launch angle must be in [0.000001, 90] degrees, got 97"
         );
         let e = Launch::from_degrees(-1.0, 50.0).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "launch speed must be > 0 m/s and finite, got -1"
+            "launch speed must be in [0.000001, 100000] m/s, got -1"
         );
         assert!(Launch::from_degrees(f64::NAN, 50.0).is_err());
         assert!(Launch::from_degrees(3.0, 0.0).is_err());
         assert!(Launch::from_degrees(3.0, 90.0).is_ok());
+        // The bounds that keep every flight finite (param.rs): 1e5 m/s, a micro-degree.
+        assert!(Launch::from_degrees(1e5, 1e-6).is_ok());
+        assert!(Launch::from_degrees(1.0000001e5, 45.0).is_err());
+        assert!(Launch::from_degrees(3.0, 9e-7).is_err());
     }
 }

@@ -19,7 +19,7 @@
 //! Valid for a smooth ball at Reynolds numbers where C_d is nearly constant
 //! (about 1e3 < Re < 2e5 for a sphere); see [`BallDrag`](super::BallDrag) for C_d(Re).
 
-use super::{check_gravity, check_tau, Flight, FlightError, FlightModel, Hodograph, Launch, State};
+use super::{check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Hodograph, Launch, State};
 use crate::integrate::coefficients as co;
 use crate::integrate::{Direction, Dop853, OdeSystem, Settings};
 
@@ -137,15 +137,129 @@ fn quadratic_drag_stages(g: f64, b: f64, y: &[f64; 4], h: f64, k: &mut [[f64; 4]
     let _ = q;
 }
 
-/// Flight by integration of any (x, y, vx, vy) system that starts upward: the apex is
-/// the event vy = 0 (falling), the landing the event y = 0 (falling).
+/// A position-independent (x, y, vx, vy) system in the flight's own units: speeds in
+/// V, times in V/g, lengths in V²/g, where V is the launch speed u0 or, under strong
+/// drag (q = u0 sqrt(b/g) > 1), the terminal speed sqrt(g/b) = u0/q that the descent
+/// keeps (see [`scales`]). Gravity is then 1, so the integrator's tolerances mean the same for a throw
+/// on an asteroid and on the Sun.
+struct Scaled<'a, S> {
+    inner: &'a S,
+    /// u0/g, s.
+    time_s: f64,
+    /// u0, m/s.
+    speed_m_s: f64,
+    /// u0²/g, m.
+    length_m: f64,
+}
+
+impl<S: OdeSystem<[f64; 4]>> OdeSystem<[f64; 4]> for Scaled<'_, S> {
+    fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
+        let (l, v) = (self.length_m, self.speed_m_s);
+        let f = self
+            .inner
+            .rhs(t * self.time_s, &[y[0] * l, y[1] * l, y[2] * v, y[3] * v]);
+        let a = self.time_s / v;
+        [y[2], y[3], f[2] * a, f[3] * a]
+    }
+}
+
+/// The flight in the flight's own units (see [`Scaled`]) back in SI.
+fn unscaled(f: Flight, time_s: f64, length_m: f64, speed_m_s: f64) -> Flight {
+    Flight {
+        flight_time_s: f.flight_time_s * time_s,
+        apex_time_s: f.apex_time_s * time_s,
+        apex_height_m: f.apex_height_m * length_m,
+        range_m: f.range_m * length_m,
+        landing_speed_m_s: f.landing_speed_m_s * speed_m_s,
+        landing_angle_rad: f.landing_angle_rad,
+    }
+}
+
+/// The settings in the flight's own units: the largest step divided by the time scale.
+fn scaled_settings(settings: Settings, time_s: f64) -> Settings {
+    settings
+        .with_max_step(settings.max_step() / time_s)
+        .unwrap_or(settings)
+}
+
+/// The scales (V, V/g, V²/g) of [`Scaled`] for a launch at u0 under drag rate b (1/m):
+/// V = u0, or u0/q when q = u0 sqrt(b/g) > 1. Where SI units already suit the flight
+/// (time and length scales within [1e-3, 1e3]) they are kept, (1, 1, 1): the
+/// integration is then exactly the unscaled one.
+fn scales(u0: f64, g: f64, b: f64) -> (f64, f64, f64) {
+    let v = u0 / (u0 * (b / g).sqrt()).max(1.0);
+    let (t, l) = (v / g, v / g * v);
+    if (1e-3..=1e3).contains(&t) && (1e-3..=1e3).contains(&l) {
+        (1.0, 1.0, 1.0)
+    } else {
+        (v, t, l)
+    }
+}
+
+/// Flight by integration of any position-independent (x, y, vx, vy) system that starts
+/// upward: the apex is the event vy = 0 (falling), the landing the event y = 0
+/// (falling). Integrated in the flight's own units (see [`Scaled`]) for a drag rate
+/// near `b_per_m` at launch; the tolerances are relative to those units.
 pub(crate) fn integrate_flight<S: OdeSystem<[f64; 4]>>(
     sys: &S,
     launch: &Launch,
     g: f64,
+    b_per_m: f64,
     settings: Settings,
 ) -> Result<Flight, FlightError> {
-    flight_from(sys, launch.vx_m_s(), launch.vy_m_s(), g, settings)
+    let (v, time_s, length_m) = scales(launch.speed_m_s(), g, b_per_m);
+    let scaled = Scaled {
+        inner: sys,
+        time_s,
+        speed_m_s: v,
+        length_m,
+    };
+    let (vx, vy) = (launch.vx_m_s() / v, launch.vy_m_s() / v);
+    let g_scaled = g * time_s / v;
+    let f = flight_from(&scaled, vx, vy, g_scaled, scaled_settings(settings, time_s))
+        .map_err(|e| scale_error(e, time_s))?;
+    Ok(unscaled(f, time_s, length_m, v))
+}
+
+/// A search time in the flight's own units back in seconds.
+fn scale_error(e: FlightError, time_s: f64) -> FlightError {
+    match e {
+        FlightError::NoLanding { searched_s } => FlightError::NoLanding {
+            searched_s: searched_s * time_s,
+        },
+        e => e,
+    }
+}
+
+/// The quadratic-drag flight by the integrator in the flight's own units (see
+/// [`Scaled`]), where the drag rate becomes dimensionless, b V²/g (and the fast stage
+/// kernel applies).
+fn integrate_quadratic(
+    g: f64,
+    b: f64,
+    launch: &Launch,
+    settings: Settings,
+) -> Result<Flight, FlightError> {
+    let (v, time_s, length_m) = scales(launch.speed_m_s(), g, b);
+    let g_scaled = g * time_s / v;
+    let rhs = QuadraticRhs {
+        g: g_scaled,
+        b: b * length_m,
+    };
+    let (vx, vy) = (launch.vx_m_s() / v, launch.vy_m_s() / v);
+    let f = flight_from(&rhs, vx, vy, g_scaled, scaled_settings(settings, time_s))
+        .map_err(|e| scale_error(e, time_s))?;
+    Ok(unscaled(f, time_s, length_m, v))
+}
+
+/// Where the hodograph quadrature keeps its accuracy (agreement with the integrator at
+/// 1e-14 to within 1e-11): q² = b u0²/g up to 1e6, launch angles from 0.01°
+/// (vy/u0 ≥ 1.7e-4). Beyond, the terms of the quadrature cancel (the landing sits ever
+/// closer to the real singularity, or the whole flight to s = 0), and the model
+/// integrates instead.
+fn hodograph_applies(g: f64, b: f64, vx: f64, vy: f64) -> bool {
+    let u2 = vx * vx + vy * vy;
+    b * u2 <= 1e6 * g && vy * vy >= 3e-8 * u2
 }
 
 fn flight_from<S: OdeSystem<[f64; 4]>>(
@@ -245,6 +359,10 @@ impl QuadraticDrag {
         self.method
     }
 
+    fn drag(&self) -> Option<(crate::param::Param, f64)> {
+        Some((crate::param::Param::QuadraticDrag, self.rate_per_m))
+    }
+
     pub(crate) fn rhs(&self) -> QuadraticRhs {
         QuadraticRhs {
             g: self.gravity_m_s2,
@@ -299,8 +417,10 @@ impl FlightModel for QuadraticDrag {
         let mut comps = Vec::with_capacity(launches.len());
         for (i, l) in launches.iter().enumerate() {
             let vx = l.vx_m_s();
-            if vx == 0.0 {
-                out[i] = Ok(self.vertical(l.speed_m_s()));
+            if !hodograph_applies(self.gravity_m_s2, self.rate_per_m, vx, l.vy_m_s()) {
+                out[i] = self.flight(l);
+            } else if vx == 0.0 {
+                out[i] = sane_flight(self, self.drag(), l, self.vertical(l.speed_m_s()));
             } else {
                 idx.push(i);
                 comps.push((vx, l.vy_m_s()));
@@ -309,22 +429,24 @@ impl FlightModel for QuadraticDrag {
         let mut flights = vec![Flight::default(); comps.len()];
         h.flights(self.gravity_m_s2, self.rate_per_m, &comps, &mut flights);
         for (i, f) in idx.into_iter().zip(flights) {
-            out[i] = Ok(f);
+            out[i] = sane_flight(self, self.drag(), &launches[i], f);
         }
     }
 
     fn flight(&self, launch: &Launch) -> Result<Flight, FlightError> {
         let vx = launch.vx_m_s();
-        if vx == 0.0 {
-            return Ok(self.vertical(launch.speed_m_s()));
-        }
-        match self.method {
-            QuadraticMethod::Hodograph(h) => {
-                Ok(h.flight(self.gravity_m_s2, self.rate_per_m, vx, launch.vy_m_s()))
+        let (g, b, vy) = (self.gravity_m_s2, self.rate_per_m, launch.vy_m_s());
+        let f = if vx == 0.0 {
+            self.vertical(launch.speed_m_s())
+        } else {
+            match self.method {
+                QuadraticMethod::Hodograph(h) if hodograph_applies(g, b, vx, vy) => {
+                    h.flight(g, b, vx, vy)
+                }
+                QuadraticMethod::Hodograph(_) => integrate_quadratic(g, b, launch, self.settings)?,
+                QuadraticMethod::Integrator(s) => integrate_quadratic(g, b, launch, s)?,
             }
-            QuadraticMethod::Integrator(s) => {
-                integrate_flight(&self.rhs(), launch, self.gravity_m_s2, s)
-            }
-        }
+        };
+        sane_flight(self, self.drag(), launch, f)
     }
 }

@@ -173,7 +173,7 @@ fn speed_change<M: FlightModel + ?Sized>(
     }
     if target < tf0 {
         // T_f → 0 as u → 0: bracket [tiny, u0]
-        let lo = u0 * 1e-9;
+        let lo = (u0 * 1e-9).max(crate::param::Param::LaunchSpeed.range().min);
         let flo = f(lo);
         Bracket::new(lo, u0)
             .with_values(flo, tf0 - target)
@@ -198,7 +198,8 @@ fn speed_change<M: FlightModel + ?Sized>(
 /// The angle (rad, in (0, π/2]) at speed u where T_f = target, or None.
 fn angle_for<M: FlightModel + ?Sized>(model: &M, u: f64, target: f64) -> Option<f64> {
     let f = |th: f64| flight_time(model, u, th) - target;
-    let lo = 1e-9;
+    // just above the smallest launch angle, a micro-degree (1.745e-8 rad)
+    let lo = 1.75e-8;
     let (flo, fhi) = (f(lo), f(FRAC_PI_2));
     if flo > 0.0 || fhi < 0.0 || !flo.is_finite() || !fhi.is_finite() {
         return None;
