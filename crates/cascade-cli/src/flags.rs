@@ -102,7 +102,7 @@ mod tests {
         let e = cascade::flight::Launch::from_degrees(-1.0, 50.0).unwrap_err();
         assert_eq!(
             UserError::from(e).0,
-            "--speed must be > 0 m/s and finite, got -1"
+            "--speed must be in [0.000001, 100000] m/s, got -1"
         );
     }
 }

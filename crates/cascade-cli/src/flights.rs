@@ -11,7 +11,8 @@ use std::path::PathBuf;
 
 /// Fly every throw of a CSV file.
 ///
-/// The input needs the columns speed_m_s (m/s, > 0) and angle_deg (degrees, in (0, 90]);
+/// The input needs the columns speed_m_s (m/s, in [1e-6, 1e5]) and angle_deg (degrees, in
+/// [1e-6, 90]), once each;
 /// other columns are passed through unchanged. The output adds flight_time_s,
 /// apex_time_s, apex_height_m, range_m, landing_speed_m_s and landing_angle_deg, in input
 /// order. "-" means standard input or output. A bad row stops the run with its line

@@ -18,7 +18,7 @@ mod siteswap;
 mod stability;
 mod throw;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 /// The physics of juggling and rhythmic throwing.
@@ -93,12 +93,92 @@ fn run(cli: Cli) -> Result<u8, UserError> {
     Ok(0)
 }
 
+/// The command line: every flag that takes a value accepts one that starts with '-'
+/// ("-inf", "-1/2"), so a bad value reaches the library's range check ("--speed must
+/// be ..., got -inf") instead of clap's "unexpected argument '-i'".
+fn command() -> clap::Command {
+    fn hyphen_values(cmd: clap::Command) -> clap::Command {
+        cmd.mut_args(|a| {
+            if !a.is_positional() && a.get_action().takes_values() {
+                a.allow_hyphen_values(true)
+            } else {
+                a
+            }
+        })
+        .mut_subcommands(hyphen_values)
+    }
+    hyphen_values(Cli::command())
+}
+
+/// How many characters of a long value a message shows.
+const EXCERPT_CHARS: usize = 48;
+
+/// `message` with every long command-line value in it (and the value part of a
+/// `--flag=value`) cut to its first [`EXCERPT_CHARS`] characters and its length: a
+/// message never echoes a 100 KB argument back in full.
+fn shorten_values(message: &str, args: &[String]) -> String {
+    let mut out = message.to_string();
+    let mut values: Vec<&str> = Vec::new();
+    for a in args {
+        values.push(a);
+        if let Some((_, v)) = a.split_once('=') {
+            values.push(v);
+        }
+    }
+    values.sort_by_key(|v| std::cmp::Reverse(v.len()));
+    for v in values {
+        let n = v.chars().count();
+        if n > EXCERPT_CHARS && out.contains(v) {
+            let head: String = v.chars().take(EXCERPT_CHARS).collect();
+            out = out.replace(v, &format!("{head}… ({n} characters)"));
+        }
+    }
+    out
+}
+
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    let args: Vec<String> = std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    let parsed = command()
+        .try_get_matches_from(&args)
+        .and_then(|m| Cli::from_arg_matches(&m));
+    let cli = match parsed {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => e.exit(), // --help, --version
+        Err(e) => {
+            eprint!("{}", shorten_values(&e.render().to_string(), &args));
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli) {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", shorten_values(&e.to_string(), &args));
             ExitCode::from(2)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A long value is cut to a short prefix with its length; short ones stay whole.
+    #[test]
+    fn long_values_are_shortened() {
+        let long = "x".repeat(100_000);
+        let args = vec!["cascade".to_string(), format!("--input={long}"), "ab".into()];
+        let m = shorten_values(&format!("cannot open {long}: no such file; ab"), &args);
+        assert_eq!(
+            m,
+            format!("cannot open {}… (100000 characters): no such file; ab", "x".repeat(48))
+        );
+    }
+
+    /// The clap definition is consistent (no conflicting settings from the hyphen pass).
+    #[test]
+    fn command_is_valid() {
+        command().debug_assert();
     }
 }

@@ -25,16 +25,17 @@ pub enum Method {
 /// The flight model. At most one of --linear-drag, --quadratic-drag and --ball.
 #[derive(Args, Debug, Clone)]
 pub struct ModelFlags {
-    /// Gravitational acceleration g, m/s² (> 0). The paper's Table 1 uses 9.8.
+    /// Gravitational acceleration g, m/s², in [1e-6, 1e4] (a small asteroid to beyond the
+    /// Sun's surface). The paper's Table 1 uses 9.8.
     #[arg(long, value_name = "M_S2", default_value_t = STANDARD_GRAVITY_M_S2, allow_negative_numbers = true)]
     pub gravity: f64,
 
-    /// Linear drag rate λ, 1/s (≥ 0): F = -m λ v (paper eqs. 26-34).
+    /// Linear drag rate λ, 1/s, in [0, 1e6]: F = -m λ v (paper eqs. 26-34).
     #[arg(long, value_name = "PER_S", allow_negative_numbers = true,
           conflicts_with_all = ["quadratic_drag", "ball"])]
     pub linear_drag: Option<f64>,
 
-    /// Quadratic drag rate b, 1/m (≥ 0): F = -m b |v| v, b = ρ C_d A / (2m) (paper eqs. 20-25).
+    /// Quadratic drag rate b, 1/m, in [0, 1e4]: F = -m b |v| v, b = ρ C_d A / (2m) (paper eqs. 20-25).
     #[arg(
         long,
         value_name = "PER_M",
@@ -48,7 +49,7 @@ pub struct ModelFlags {
     #[arg(long, value_name = "NAME", value_parser = ["beanbag", "stage"])]
     pub ball: Option<String>,
 
-    /// With --ball: a constant drag coefficient (≥ 0), or "morrison" for Morrison's (2013)
+    /// With --ball: a constant drag coefficient in [0, 100], or "morrison" for Morrison's (2013)
     /// sphere correlation C_d(Re).
     #[arg(
         long,

@@ -132,12 +132,14 @@ pub fn run(a: StabilityArgs) -> Result<(), UserError> {
     outln!("conditions (paper §4)");
     for c in &s.conditions {
         outln!(
-            "  ({:<3}) {:<5} {}: value {} {}, limit {} {}",
+            "  ({:<3}) {:<5} {}: value {}, limit {} {}",
             c.id,
             if c.holds { "holds" } else { "FAILS" },
             c.statement,
-            sig(c.value, 4),
-            c.unit,
+            match c.value {
+                Some(v) => format!("{} {}", sig(v, 4), c.unit),
+                None => "none (no speed synchronizes at this angle)".into(),
+            },
             sig(c.limit, 4),
             c.unit
         );

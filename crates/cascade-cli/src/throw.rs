@@ -30,11 +30,11 @@ pub struct ThrowArgs {
 /// The launch flags shared by every command that takes one throw.
 #[derive(Args, Debug, Clone, Copy)]
 pub struct LaunchFlags {
-    /// Launch speed u0, m/s (> 0).
+    /// Launch speed u0, m/s, in [1e-6, 1e5].
     #[arg(long, value_name = "M_S", allow_negative_numbers = true)]
     pub speed: f64,
 
-    /// Launch angle θ above the horizontal, degrees, in (0, 90].
+    /// Launch angle θ above the horizontal, degrees, in [1e-6, 90].
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     pub angle: f64,
 }

@@ -164,31 +164,31 @@ fn throw_rejects_bad_values_with_exit_2() {
     let cases: &[(&[&str], &str)] = &[
         (
             &["--speed=-1", "--angle", "50"],
-            "--speed must be > 0 m/s and finite, got -1",
+            "--speed must be in [0.000001, 100000] m/s, got -1",
         ),
         (
             &["--speed", "nan", "--angle", "50"],
-            "--speed must be > 0 m/s and finite, got NaN",
+            "--speed must be in [0.000001, 100000] m/s, got NaN",
         ),
         (
             &["--speed", "6", "--angle", "0"],
-            "--angle must be in (0, 90] degrees, got 0",
+            "--angle must be in [0.000001, 90] degrees, got 0",
         ),
         (
             &["--speed", "6", "--angle", "90.5"],
-            "--angle must be in (0, 90] degrees, got 90.5",
+            "--angle must be in [0.000001, 90] degrees, got 90.5",
         ),
         (
             &["--speed", "6", "--angle", "50", "--gravity", "-9.8"],
-            "--gravity must be > 0 m/s² and finite, got -9.8",
+            "--gravity must be in [0.000001, 10000] m/s², got -9.8",
         ),
         (
             &["--speed", "6", "--angle", "50", "--quadratic-drag=-0.1"],
-            "--quadratic-drag must be >= 0 1/m and finite, got -0.1",
+            "--quadratic-drag must be in [0, 10000] 1/m, got -0.1",
         ),
         (
             &["--speed", "6", "--angle", "50", "--linear-drag", "inf"],
-            "--linear-drag must be >= 0 1/s and finite, got inf",
+            "--linear-drag must be in [0, 1000000] 1/s, got inf",
         ),
         (
             &[
@@ -201,7 +201,7 @@ fn throw_rejects_bad_values_with_exit_2() {
                 "--drag-coefficient",
                 "-1",
             ],
-            "--drag-coefficient must be >= 0 and finite, got -1",
+            "--drag-coefficient must be in [0, 100], got -1",
         ),
     ];
     for (args, msg) in cases {
@@ -306,19 +306,19 @@ fn flights_bad_rows_leave_no_output() {
     let cases = [
         (
             "speed_m_s,angle_deg\n3,50\n-1,40\n",
-            "line 3: speed_m_s must be > 0 m/s and finite, got -1",
+            "line 3, column 1: speed_m_s must be in [0.000001, 100000] m/s, got -1",
         ),
         (
             "speed_m_s,angle_deg\n3,50\n3,91\n",
-            "line 3: angle_deg must be in (0, 90] degrees, got 91",
+            "line 3, column 2: angle_deg must be in [0.000001, 90] degrees, got 91",
         ),
         (
             "speed_m_s,angle_deg\n3,50\nabc,40\n",
-            "line 3: speed_m_s must be a number, got \"abc\"",
+            "line 3, column 1: speed_m_s must be a number in [0.000001, 100000] m/s, got \"abc\"",
         ),
         (
             "speed_m_s,angle_deg\n3,50\n3,\n",
-            "line 3: angle_deg is empty",
+            "line 3, column 2: angle_deg is empty",
         ),
         (
             "speed_m_s,angle_deg\n3,50\n4\n",

@@ -60,7 +60,7 @@ fn table1_first_order_and_exact_bounds() {
     let c = |id: &str| s.conditions.iter().find(|c| c.id == id).unwrap().clone();
     assert!(c("ii").holds && c("iii").holds);
     assert!(c("ii").explanation.contains("tautology"));
-    assert!(!c("iv").holds && (c("iv").value - (tf - 0.6)).abs() < 1e-15);
+    assert!(!c("iv").holds && (c("iv").value.unwrap() - (tf - 0.6)).abs() < 1e-15);
     assert!(c("vi").explanation.contains("Mixes units"));
 }
 

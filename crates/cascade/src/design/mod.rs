@@ -110,7 +110,8 @@ pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
     let t = check_time(target_s)?;
     let th = check_angle(angle_rad)?;
     let sin = th.sin();
-    let what = || format!("a flight time of {t} s at {}°", th.to_degrees());
+    let n = crate::param::short_number;
+    let what = || format!("a flight time of {} s at {}°", n(t), n(th.to_degrees()));
     if let Some(vy) = model.vertical_speed_for_flight_time(t) {
         let launch = inner_launch(Launch::new(vy / sin, th), what)?;
         let flight = model.flight(&launch)?;
@@ -181,7 +182,8 @@ pub fn launch_for_time_and_distance<M: FlightModel + ?Sized>(
     if distance_m == 0.0 {
         return speed_for_flight_time(model, std::f64::consts::FRAC_PI_2, t);
     }
-    let what = || format!("a flight time of {t} s with a catch {distance_m} m away");
+    let n = crate::param::short_number;
+    let what = || format!("a flight time of {} s with a catch {} m away", n(t), n(distance_m));
     if let (Some(vy), Some(vx)) = (
         model.vertical_speed_for_flight_time(t),
         model.horizontal_speed_for_range(t, distance_m),

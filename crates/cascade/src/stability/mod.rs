@@ -84,8 +84,9 @@ pub struct Condition {
     pub statement: &'static str,
     /// Whether it holds.
     pub holds: bool,
-    /// The number behind it.
-    pub value: f64,
+    /// The number behind it; None where there is none (condition (v) when no speed
+    /// synchronizes the throw at its angle).
+    pub value: Option<f64>,
     /// The limit it is compared with.
     pub limit: f64,
     /// The unit of value and limit.
@@ -281,13 +282,13 @@ pub fn analyze<M: FlightModel + ?Sized>(
 
     let h = f.apex_height_m;
     let n = rhythm.balls();
-    let speed_err = sync_speed.map(|s| (u0 - s).abs()).unwrap_or(f64::NAN);
+    let speed_err = sync_speed.map(|s| (u0 - s).abs());
     let conditions = vec![
         Condition {
             id: "i",
             statement: "throw periodicity matches rhythm: t_f = nT",
             holds: synchronized,
-            value: tf0,
+            value: Some(tf0),
             limit: required,
             unit: "s",
             explanation: "The paper's \"nT\" reads T as the beat; with T the period it is eq. (7), T_f = T, and with a dwell D the flight must last T - D.".into(),
@@ -296,7 +297,7 @@ pub fn analyze<M: FlightModel + ?Sized>(
             id: "ii",
             statement: "u0 > sqrt(2gH / sin²θ)",
             holds: u0 >= (2.0 * g * h).sqrt() / sin * (1.0 - 1e-12),
-            value: u0,
+            value: Some(u0),
             limit: (2.0 * g * h).sqrt() / sin,
             unit: "m/s",
             explanation: "A tautology: H = u0² sin²θ/(2g) is computed from u0, so without drag both sides are equal (with drag H is lower and it holds trivially); it constrains nothing.".into(),
@@ -305,7 +306,7 @@ pub fn analyze<M: FlightModel + ?Sized>(
             id: "iii",
             statement: "Δt ≥ T/n",
             holds: true,
-            value: beat,
+            value: Some(beat),
             limit: rhythm.period_s() / n as f64,
             unit: "s",
             explanation: "A tautology: Δt is defined as T/n. Whether balls keep apart is a question for a collision check, not this inequality.".into(),
@@ -314,7 +315,7 @@ pub fn analyze<M: FlightModel + ?Sized>(
             id: "iv",
             statement: "abs(δt_f) < T/n",
             holds: mismatch.abs() < beat,
-            value: mismatch.abs(),
+            value: Some(mismatch.abs()),
             limit: beat,
             unit: "s",
             explanation: "A flight-time error of a whole beat puts a ball into another throw's slot; here δt_f is the nominal throw's own mismatch with the rhythm, T_f - (T - D).".into(),
@@ -322,7 +323,7 @@ pub fn analyze<M: FlightModel + ?Sized>(
         Condition {
             id: "v",
             statement: "abs(δu0) < g/(2 sinθ) · T/n",
-            holds: speed_err < first_order.speed_m_s,
+            holds: speed_err.is_some_and(|e| e < first_order.speed_m_s),
             value: speed_err,
             limit: first_order.speed_m_s,
             unit: "m/s",
@@ -332,7 +333,7 @@ pub fn analyze<M: FlightModel + ?Sized>(
             id: "vi",
             statement: "abs(δu0), abs(δθ), abs(δt) ≪ T/n",
             holds: mismatch.abs() / beat < 0.1,
-            value: mismatch.abs() / beat,
+            value: Some(mismatch.abs() / beat),
             limit: 0.1,
             unit: "beats",
             explanation: "Mixes units: it compares a speed (m/s), an angle (rad) and a time (s) with a time. Read here in its one consistent sense: the flight-time error in beats, with \"≪\" taken as below 0.1.".into(),
