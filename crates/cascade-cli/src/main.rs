@@ -168,11 +168,18 @@ mod tests {
     #[test]
     fn long_values_are_shortened() {
         let long = "x".repeat(100_000);
-        let args = vec!["cascade".to_string(), format!("--input={long}"), "ab".into()];
+        let args = vec![
+            "cascade".to_string(),
+            format!("--input={long}"),
+            "ab".into(),
+        ];
         let m = shorten_values(&format!("cannot open {long}: no such file; ab"), &args);
         assert_eq!(
             m,
-            format!("cannot open {}… (100000 characters): no such file; ab", "x".repeat(48))
+            format!(
+                "cannot open {}… (100000 characters): no such file; ab",
+                "x".repeat(48)
+            )
         );
     }
 

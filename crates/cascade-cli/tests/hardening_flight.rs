@@ -112,7 +112,12 @@ fn item3_extreme_parameters_are_refused_or_finite() {
         &["--ball", "stage", "--drag-coefficient", "morrison"],
     ];
     for g in ["1e-6", "9.80665", "1e4"] {
-        for (u, th) in [("1e5", "45"), ("1e-6", "1e-6"), ("1e5", "90"), ("3", "89.99")] {
+        for (u, th) in [
+            ("1e5", "45"),
+            ("1e-6", "1e-6"),
+            ("1e5", "90"),
+            ("3", "89.99"),
+        ] {
             for m in models {
                 let mut a = vec!["--speed", u, "--angle", th, "--gravity", g];
                 a.extend_from_slice(m);
@@ -158,16 +163,44 @@ fn item12_messages_name_flag_position_and_range() {
         &["--angle must be in [0.000001, 90] degrees, got -0.001"],
     );
     refused(
-        &cascade(&["throw", "--speed", "5", "--angle", "45", "--gravity", "-inf"]),
+        &cascade(&[
+            "throw",
+            "--speed",
+            "5",
+            "--angle",
+            "45",
+            "--gravity",
+            "-inf",
+        ]),
         &["--gravity must be in [0.000001, 10000] m/s², got -inf"],
     );
     for args in [
-        &["montecarlo", "--pattern", "3", "--beat", "0.3", "--trials", "-1"][..],
-        &["montecarlo", "--pattern", "3", "--beat", "0.3", "--shard", "-1/2"][..],
+        &[
+            "montecarlo",
+            "--pattern",
+            "3",
+            "--beat",
+            "0.3",
+            "--trials",
+            "-1",
+        ][..],
+        &[
+            "montecarlo",
+            "--pattern",
+            "3",
+            "--beat",
+            "0.3",
+            "--shard",
+            "-1/2",
+        ][..],
     ] {
         let o = cascade(args);
         assert_eq!(o.status.code(), Some(2));
-        assert!(!stderr(&o).contains("unexpected argument"), "{}", stderr(&o));
+        assert!(
+            !stderr(&o).contains("unexpected argument"),
+            "{}",
+            stderr(&o)
+        );
         assert!(stderr(&o).contains(args[6]), "{}", stderr(&o));
     }
 

@@ -350,7 +350,11 @@ mod tests {
             (Param::Gravity.range(), "m/s²", "in [0.000001, 10000] m/s²"),
             (Param::QuadraticDrag.range(), "1/m", "in [0, 10000] 1/m"),
             (Param::DragCoefficient.range(), "", "in [0, 100]"),
-            (Param::LaunchAngle.range(), "degrees", "in [0.000001, 90] degrees"),
+            (
+                Param::LaunchAngle.range(),
+                "degrees",
+                "in [0.000001, 90] degrees",
+            ),
             (Param::FlightTime.range(), "s", "> 0 s and finite"),
             (Param::Balls.range(), "", "a whole number >= 1"),
             (Param::Threads.range(), "", "in [1, 4096]"),

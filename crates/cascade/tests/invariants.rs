@@ -8,6 +8,95 @@ use cascade::flight::{FlightModel, Ideal, Launch, LinearDrag};
 use cascade::integrate::{integrate, Settings};
 use proptest::prelude::*;
 
+#[path = "common/csv_props.rs"]
+mod csv_props;
+#[path = "common/flight_props.rs"]
+mod flight_props;
+use flight_props::{check_case, log_in, Case};
+
+/// A case inside the ranges (log-uniform over each, so the corners are reached), or,
+/// with `raw`, any f64 at all for one of its numbers.
+fn case_strategy() -> impl Strategy<Value = Case> {
+    (
+        0u8..6,
+        prop::array::uniform8(0.0f64..1.0),
+        prop::array::uniform2(0.0f64..1.0),
+        prop::option::weighted(0.1, (0usize..8, any::<f64>())),
+    )
+        .prop_map(|(kind, f, t, raw)| {
+            let drag_hi = [1.0, 1e6, 1e4, 1e4, 100.0, 1.0][kind as usize];
+            let mut c = Case {
+                kind,
+                gravity: log_in(f[0], 1e-6, 1e4),
+                drag: if f[1] < 0.05 {
+                    0.0
+                } else {
+                    log_in(f[1], 1e-9, drag_hi)
+                },
+                ball: [
+                    log_in(f[2], 1e-3, 1.0),
+                    log_in(f[3], 1e-3, 0.2),
+                    log_in(f[4], 1e-3, 70.0),
+                    log_in(f[5], 1e-6, 1e-4),
+                ],
+                speed: log_in(f[6], 1e-6, 1e5),
+                angle_deg: if f[7] > 0.95 {
+                    90.0
+                } else {
+                    log_in(f[7], 1e-6, 90.0)
+                },
+                flight_time: 0.0,
+                distance: 0.0,
+            };
+            // design targets near what the juggler's range of launches can reach
+            c.flight_time = log_in(t[0], 1e-3, 10.0);
+            c.distance = if t[1] < 0.1 {
+                0.0
+            } else {
+                log_in(t[1], 1e-3, 3.0)
+            };
+            if let Some((i, v)) = raw {
+                match i {
+                    0 => c.gravity = v,
+                    1 => c.drag = v,
+                    2 => c.speed = v,
+                    3 => c.angle_deg = v,
+                    4 => c.ball[0] = v,
+                    5 => c.ball[1] = v,
+                    6 => c.flight_time = v,
+                    _ => c.distance = v,
+                }
+            }
+            c
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// Issue 11, item 3: any model and launch is refused with a parameter error or flies
+    /// to finite numbers within the bounds every drag obeys (`flight_props::check_flight`).
+    #[test]
+    fn every_flight_is_refused_or_finite_and_sane(c in case_strategy()) {
+        if let Err(e) = check_case(&c, false) {
+            prop_assert!(false, "{}", e);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(1000))]
+
+    /// The inverse problems: a designed launch re-flies to its flight time (and catch
+    /// distance) within 1e-9, or the design is refused with a typed error.
+    #[test]
+    fn designed_launches_refly_to_their_targets(c in case_strategy()) {
+        if let Err(e) = check_case(&c, true) {
+            prop_assert!(false, "{}", e);
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
@@ -110,4 +199,71 @@ fn ideal_symmetry_and_eq14() {
     assert!((f.apex_height_m - g * period * period / 8.0).abs() < 1e-15);
     assert!((2.0 * f.apex_time_s - f.flight_time_s).abs() < 1e-15);
     assert!((f.landing_angle_rad - th).abs() < 1e-15);
+}
+
+/// A flights CSV of `rows` launches inside the ranges, with a pass-through column that
+/// holds commas, quotes and line breaks, and the byte offsets of its rows.
+fn csv_strategy() -> impl Strategy<Value = (Vec<u8>, u64)> {
+    prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, "[a-z,\"\n ]{0,6}"), 0..40).prop_map(|rows| {
+        let mut text = b"note,speed_m_s,angle_deg\n".to_vec();
+        for (u, a, note) in &rows {
+            let note = format!("\"{}\"", note.replace('"', "\"\""));
+            let (u, a) = (log_in(*u, 1e-6, 1e5), log_in(*a, 1e-6, 90.0));
+            text.extend(format!("{note},{u},{a}\n").bytes());
+        }
+        (text, rows.len() as u64)
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// Issue 11, item 12: a well-formed table flies every row, one finite output record
+    /// per input row (counted by an independent reader), in chunks of any size.
+    #[test]
+    fn csv_rows_all_fly_to_finite_records((text, n) in csv_strategy(), chunk in 1usize..8) {
+        let m = cascade::flight::QuadraticDrag::new(9.80665, 0.05).unwrap();
+        if let Err(e) = csv_props::check_csv(&text, &m, chunk, Some(n)) {
+            prop_assert!(false, "{}", e);
+        }
+    }
+
+    /// Any damage to a table (bytes cut, replaced or inserted, quotes among them) is an
+    /// error naming its position, or a table that still flies to finite records.
+    #[test]
+    fn damaged_csv_is_an_error_with_a_position_or_finite(
+        (text, _) in csv_strategy(),
+        edits in prop::collection::vec((0.0f64..1.0, 0u8..4, prop::sample::select(b"\",\n\r9-e.x\xff".to_vec())), 1..4),
+    ) {
+        let mut t = text;
+        for (at, op, byte) in edits {
+            let i = ((at * t.len() as f64) as usize).min(t.len());
+            match op {
+                0 => t.truncate(i),
+                1 if i < t.len() => t[i] = byte,
+                _ => t.insert(i, byte),
+            }
+        }
+        let m = cascade::flight::Ideal::new(9.80665).unwrap();
+        if let Err(e) = csv_props::check_csv(&t, &m, 3, None) {
+            prop_assert!(false, "{}", e);
+        }
+    }
+}
+
+/// The properties can fail: a table whose rows are not all written, or hold a
+/// non-finite number, is caught by the independent reader.
+#[test]
+fn csv_properties_catch_a_wrong_table() {
+    let out = b"speed_m_s,angle_deg,a,b,c,d,e,f\n5,45,1,1,1,1,1,inf\n";
+    let recs = csv_props::records(out).unwrap();
+    assert_eq!(recs.len(), 2);
+    assert_eq!(recs[1][7], b"inf");
+    assert!(csv_props::records(b"a,\"b\n").is_err());
+    // an insane flight is caught: landing faster than the launch
+    let l = Launch::from_degrees(5.0, 45.0).unwrap();
+    let mut f = Ideal::new(9.8).unwrap().flight(&l).unwrap();
+    assert!(flight_props::check_flight(true, 9.8, &l, &f).is_ok());
+    f.landing_speed_m_s = 5.0 * (1.0 + 1e-12);
+    assert!(flight_props::check_flight(false, 9.8, &l, &f).is_err());
 }

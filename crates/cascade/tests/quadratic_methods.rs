@@ -158,3 +158,104 @@ fn vertical_launch_closed_form_and_continuity() {
     // O(cos²θ) ≈ 3e-18 difference: agreement to 1e-13 checks the hodograph's steep end.
     assert!((near.flight_time_s / vertical.flight_time_s - 1.0).abs() < 1e-13);
 }
+
+/// Issue 11, item 3: at the corners of the ranges the quadratic model stays right.
+/// Independent sources: dimensional analysis (a flight depends on g, u0, b only through
+/// q² = b u0²/g, in units of u0/g, u0²/g and u0), so an extreme-scale launch must equal
+/// its juggling-scale twin (g = 9.80665, u0 = 5-50 m/s, flown in SI units, no rescaling
+/// involved).
+#[test]
+fn extreme_scales_match_their_juggling_scale_twin() {
+    let cases: [(f64, f64, f64, f64); 6] = [
+        // (g, u0, θ, b): q² from 1e-12 to 1e6, time scales u0/g from 1e-10 to 1e11 s
+        (1e-6, 1e5, 45.0, 1e-14),
+        (1e-6, 1e2, 45.0, 1e-4),
+        (1e4, 1e-6, 30.0, 1e4),
+        (1e-6, 1e-3, 80.0, 1e-2),
+        (1e4, 1e5, 60.0, 1e-6),
+        (1e-3, 10.0, 0.005, 1e-5),
+    ];
+    let g1: f64 = 9.80665;
+    for (g, u0, th, b) in cases {
+        let q2 = b * u0 * u0 / g;
+        // 5 m/s, or fast enough that the twin's b stays in its range
+        let u1 = (q2 * g1 / 1e4).sqrt().max(5.0);
+        let l = Launch::from_degrees(u0, th).unwrap();
+        let twin_l = Launch::from_degrees(u1, th).unwrap();
+        let twin_b = q2 * g1 / (u1 * u1);
+        let twin = QuadraticDrag::new(g1, twin_b)
+            .unwrap()
+            .with_method(QuadraticMethod::Integrator(oracle()))
+            .flight(&twin_l)
+            .unwrap();
+        let (t, len) = (u0 / g / (u1 / g1), u0 * u0 / g / (u1 * u1 / g1));
+        for method in [
+            QuadraticMethod::default(),
+            QuadraticMethod::Integrator(Settings::default()),
+        ] {
+            let f = QuadraticDrag::new(g, b)
+                .unwrap()
+                .with_method(method)
+                .flight(&l)
+                .unwrap();
+            // 1e-9: the default integrator's tolerance (1e-12) on a flight in units
+            // that differ by up to 1e10 from SI, plus the twin's own 1e-14
+            for (name, a, want) in [
+                ("T", f.flight_time_s, twin.flight_time_s * t),
+                ("t_apex", f.apex_time_s, twin.apex_time_s * t),
+                ("H", f.apex_height_m, twin.apex_height_m * len),
+                ("R", f.range_m, twin.range_m * len),
+                (
+                    "v_land",
+                    f.landing_speed_m_s,
+                    twin.landing_speed_m_s * u0 / u1,
+                ),
+            ] {
+                assert!(
+                    (a / want - 1.0).abs() < 1e-9,
+                    "g={g} u0={u0} θ={th} b={b} {method:?}: {name} {a} vs twin {want}"
+                );
+            }
+        }
+    }
+}
+
+/// The strongest drag of the ranges (q² = b u0²/g = 1e20, where the hodograph
+/// quadrature used to be 30 % off) and the flattest launch (0.000001°, where it was 1e-8
+/// off even without air) are flown by the integrator: against a 1e-14 integration in SI
+/// units, and against the exact ideal flight.
+#[test]
+fn hodograph_hands_its_failing_corners_to_the_integrator() {
+    let (g, u0, b) = (1e-6, 1e5, 1e4);
+    let l = Launch::from_degrees(u0, 45.0).unwrap();
+    let f = QuadraticDrag::new(g, b).unwrap().flight(&l).unwrap();
+    let tight = Settings::default()
+        .with_tolerance(1e-14, 1e-15)
+        .unwrap()
+        .with_max_steps(10_000_000)
+        .unwrap();
+    let r = QuadraticDrag::new(g, b)
+        .unwrap()
+        .with_method(QuadraticMethod::Integrator(tight))
+        .flight(&l)
+        .unwrap();
+    // 1e-10: both integrations, one at 1e-12 in its own units, one at 1e-14
+    assert!(
+        (f.flight_time_s / r.flight_time_s - 1.0).abs() < 1e-10,
+        "{f:?} {r:?}"
+    );
+    assert!((f.apex_height_m / r.apex_height_m - 1.0).abs() < 1e-10);
+    // the descent at the terminal speed sqrt(g/b) = 1e-5 m/s: T ≈ 181 s (was 133.6)
+    assert!((f.flight_time_s - 180.953_724_75).abs() < 1e-6);
+    assert!((f.landing_speed_m_s / 1e-5 - 1.0).abs() < 1e-9);
+
+    let l = Launch::from_degrees(1.0, 1e-6).unwrap();
+    let f = QuadraticDrag::new(9.8, 0.0).unwrap().flight(&l).unwrap();
+    let i = Ideal::new(9.8).unwrap().flight(&l).unwrap();
+    // 1e-12: the ideal closed form against the integration of a parabola
+    assert!(
+        (f.flight_time_s / i.flight_time_s - 1.0).abs() < 1e-12,
+        "{f:?} {i:?}"
+    );
+    assert!((f.range_m / i.range_m - 1.0).abs() < 1e-12);
+}

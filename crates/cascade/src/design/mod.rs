@@ -77,7 +77,10 @@ fn check_angle(a: f64) -> Result<f64, DesignError> {
 /// A launch the search or a closed form asks for, where a speed or angle outside its
 /// range means that no allowed launch reaches the target (the error names the target,
 /// not the internal launch).
-fn inner_launch(l: Result<Launch, FlightError>, what: impl Fn() -> String) -> Result<Launch, DesignError> {
+fn inner_launch(
+    l: Result<Launch, FlightError>,
+    what: impl Fn() -> String,
+) -> Result<Launch, DesignError> {
     l.map_err(|e| match e {
         FlightError::Param(p)
             if matches!(
@@ -101,6 +104,25 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
 }
 
+/// A closed-form or bracketed design is only returned if it re-flies to its target
+/// within this relative residual (a closed form at an extreme of the ranges can lose
+/// digits; a wrong launch is refused, not returned).
+const MAX_RESIDUAL: f64 = 1e-9;
+
+fn accepted(d: Design, what: impl Fn() -> String) -> Result<Design, DesignError> {
+    if d.residual <= MAX_RESIDUAL {
+        Ok(d)
+    } else {
+        Err(DesignError::Unreachable {
+            what: what(),
+            why: format!(
+                "the launch found misses it by {} (relative)",
+                crate::param::short_number(d.residual)
+            ),
+        })
+    }
+}
+
 /// The speed u0* that gives flight time `target_s` at launch angle `angle_rad`.
 pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
     model: &M,
@@ -115,16 +137,20 @@ pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
     if let Some(vy) = model.vertical_speed_for_flight_time(t) {
         let launch = inner_launch(Launch::new(vy / sin, th), what)?;
         let flight = model.flight(&launch)?;
-        return Ok(Design {
+        let d = Design {
             launch,
             flight,
             residual: rel(flight.flight_time_s, t),
             iterations: 0,
-        });
+        };
+        return accepted(d, what);
     }
     let g = model.gravity_m_s2();
     let tf = |u: f64| -> Result<f64, DesignError> {
-        Ok(model.flight(&inner_launch(Launch::new(u, th), what)?)?.flight_time_s - t)
+        Ok(model
+            .flight(&inner_launch(Launch::new(u, th), what)?)?
+            .flight_time_s
+            - t)
     };
     // Drag only shortens the flight: the ideal speed flies too short, so it brackets from below.
     let lo = g * t / (2.0 * sin);
@@ -163,12 +189,13 @@ pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
     })?;
     let launch = inner_launch(Launch::new(u, th), what)?;
     let flight = model.flight(&launch)?;
-    Ok(Design {
+    let d = Design {
         launch,
         flight,
         residual: rel(flight.flight_time_s, t),
         iterations: evals + n,
-    })
+    };
+    accepted(d, what)
 }
 
 /// The launch (u0*, θ*) whose flight takes `target_s` and lands `distance_m` ≥ 0 away.
@@ -183,19 +210,26 @@ pub fn launch_for_time_and_distance<M: FlightModel + ?Sized>(
         return speed_for_flight_time(model, std::f64::consts::FRAC_PI_2, t);
     }
     let n = crate::param::short_number;
-    let what = || format!("a flight time of {} s with a catch {} m away", n(t), n(distance_m));
+    let what = || {
+        format!(
+            "a flight time of {} s with a catch {} m away",
+            n(t),
+            n(distance_m)
+        )
+    };
     if let (Some(vy), Some(vx)) = (
         model.vertical_speed_for_flight_time(t),
         model.horizontal_speed_for_range(t, distance_m),
     ) {
         let launch = inner_launch(Launch::from_components(vx, vy), what)?;
         let flight = model.flight(&launch)?;
-        return Ok(Design {
+        let d = Design {
             launch,
             flight,
             residual: rel(flight.flight_time_s, t).max(rel(flight.range_m, distance_m)),
             iterations: 0,
-        });
+        };
+        return accepted(d, what);
     }
     let g = model.gravity_m_s2();
     let fly = |vx: f64, vy: f64| -> Result<(f64, f64), DesignError> {

@@ -313,8 +313,7 @@ impl FlightModel for BallDrag {
             Some(q) => q.flight(launch),
             None => {
                 let b = self.drag_rate_per_m(launch.speed_m_s());
-                let f =
-                    integrate_flight(&self.rhs(), launch, self.gravity_m_s2, b, self.settings)?;
+                let f = integrate_flight(&self.rhs(), launch, self.gravity_m_s2, b, self.settings)?;
                 sane_flight(self, Some((Param::QuadraticDrag, b)), launch, f)
             }
         }

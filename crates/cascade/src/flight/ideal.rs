@@ -6,7 +6,9 @@
 //! wrong (see the errata); this is the correct form. The landing speed is u0 and the
 //! landing angle θ (the flight is symmetric about its apex).
 
-use super::{check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Launch, State};
+use super::{
+    check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Launch, State,
+};
 
 /// Projectile motion in a vacuum. Valid for any speed; the reference model of the paper.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,14 +52,19 @@ impl FlightModel for Ideal {
 
     fn flight(&self, launch: &Launch) -> Result<Flight, FlightError> {
         let (vx, vy, g) = (launch.vx_m_s(), launch.vy_m_s(), self.gravity_m_s2);
-        sane_flight(self, None, launch, Flight {
-            flight_time_s: 2.0 * vy / g,
-            apex_time_s: vy / g,
-            apex_height_m: vy * vy / (2.0 * g),
-            range_m: 2.0 * vx * vy / g,
-            landing_speed_m_s: launch.speed_m_s(),
-            landing_angle_rad: launch.angle_rad(),
-        })
+        sane_flight(
+            self,
+            None,
+            launch,
+            Flight {
+                flight_time_s: 2.0 * vy / g,
+                apex_time_s: vy / g,
+                apex_height_m: vy * vy / (2.0 * g),
+                range_m: 2.0 * vx * vy / g,
+                landing_speed_m_s: launch.speed_m_s(),
+                landing_angle_rad: launch.angle_rad(),
+            },
+        )
     }
 
     /// v0y = g T / 2 (eq. 6 solved for the launch).

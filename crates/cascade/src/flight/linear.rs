@@ -29,7 +29,9 @@ use super::series::{
     e_offset, expm1_minus_x, lambert_w0_from_branch, log_ratios, omega_over_eps_small,
     OMEGA_SERIES_MAX,
 };
-use super::{check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Launch, State};
+use super::{
+    check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Launch, State,
+};
 use crate::param::Param;
 
 /// Projectile with linear drag rate λ (1/s).
@@ -112,15 +114,20 @@ impl FlightModel for LinearDrag {
         let vy_land = vy0 * ratio; // magnitude, downward
         let (h_ratio, t_ratio) = log_ratios(eps);
         let drag = Some((Param::LinearDrag, self.rate_per_s));
-        sane_flight(self, drag, launch, Flight {
-            flight_time_s,
-            apex_time_s: t_up * t_ratio,
-            apex_height_m: vy0 * t_up * h_ratio,
-            range_m: vx0 * flight_time_s / (1.0 + eps),
-            // both below the launch speed: no overflow, and sqrt rounds once
-            landing_speed_m_s: (vx_land * vx_land + vy_land * vy_land).sqrt(),
-            landing_angle_rad: vy_land.atan2(vx_land),
-        })
+        sane_flight(
+            self,
+            drag,
+            launch,
+            Flight {
+                flight_time_s,
+                apex_time_s: t_up * t_ratio,
+                apex_height_m: vy0 * t_up * h_ratio,
+                range_m: vx0 * flight_time_s / (1.0 + eps),
+                // both below the launch speed: no overflow, and sqrt rounds once
+                landing_speed_m_s: (vx_land * vx_land + vy_land * vy_land).sqrt(),
+                landing_angle_rad: vy_land.atan2(vx_land),
+            },
+        )
     }
 
     /// From (1 + ε)(1 - e^{-s}) = s with s = λT: v0y = g(c - 1)/λ with

@@ -156,7 +156,9 @@ pub(crate) fn sane_flight(
     }
     let ideal_h = vy * vy / (2.0 * g);
     if f.apex_height_m < 0.0 || f.apex_height_m > ideal_h * hi {
-        return Err(fail("the apex height is not in [0, the height without air]"));
+        return Err(fail(
+            "the apex height is not in [0, the height without air]",
+        ));
     }
     let ideal_r = 2.0 * launch.vx_m_s() * vy / g;
     if f.range_m < 0.0 || f.range_m > ideal_r * hi {

@@ -19,7 +19,10 @@
 //! Valid for a smooth ball at Reynolds numbers where C_d is nearly constant
 //! (about 1e3 < Re < 2e5 for a sphere); see [`BallDrag`](super::BallDrag) for C_d(Re).
 
-use super::{check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Hodograph, Launch, State};
+use super::{
+    check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Hodograph, Launch,
+    State,
+};
 use crate::integrate::coefficients as co;
 use crate::integrate::{Direction, Dop853, OdeSystem, Settings};
 

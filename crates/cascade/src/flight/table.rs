@@ -128,12 +128,8 @@ fn field(rec: &ByteRecord, idx: usize, p: Param, name: &str) -> Result<f64, Stri
     if text.is_empty() {
         return Err(format!("{name} is empty; it must be a number {range}"));
     }
-    text.parse::<f64>().map_err(|_| {
-        format!(
-            "{name} must be a number {range}, got \"{}\"",
-            excerpt(text)
-        )
-    })
+    text.parse::<f64>()
+        .map_err(|_| format!("{name} must be a number {range}, got \"{}\"", excerpt(text)))
 }
 
 /// The launch of one row; a bad value is reported under its column's name and position.
@@ -319,7 +315,9 @@ fn check_header(headers: &ByteRecord) -> Result<(usize, usize), TableError> {
             return Err(TableError::DuplicateColumn {
                 name: name.to_string(),
                 first: at[0],
-                second: headers.len() + 1 + OUTPUT_COLUMNS.iter().position(|c| c == name).unwrap_or(0),
+                second: headers.len()
+                    + 1
+                    + OUTPUT_COLUMNS.iter().position(|c| c == name).unwrap_or(0),
                 why: "the table adds that column itself",
             });
         }
@@ -412,10 +410,7 @@ pub fn fly_csv<M: FlightModel + ?Sized, R: Read + Send, W: Write + Send + ?Sized
                             _ => row_error(
                                 &rec,
                                 None,
-                                format!(
-                                    "found {} fields, but the header has {width}",
-                                    rec.len()
-                                ),
+                                format!("found {} fields, but the header has {width}", rec.len()),
                             ),
                         };
                         return fail(e);
