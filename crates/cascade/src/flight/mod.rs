@@ -148,10 +148,11 @@ pub(crate) fn sane_flight(
     }
     let hi = 1.0 + SANE_SLACK;
     let ideal_t = 2.0 * vy / g;
-    if !(f.flight_time_s > 0.0) || f.flight_time_s > ideal_t * hi {
+    // (every value is finite here)
+    if f.flight_time_s <= 0.0 || f.flight_time_s > ideal_t * hi {
         return Err(fail("the flight time is not in (0, the time without air]"));
     }
-    if !(f.apex_time_s > 0.0 && f.apex_time_s <= f.flight_time_s) {
+    if f.apex_time_s <= 0.0 || f.apex_time_s > f.flight_time_s {
         return Err(fail("the apex time is not in (0, the flight time]"));
     }
     let ideal_h = vy * vy / (2.0 * g);

@@ -164,7 +164,7 @@ fn row_error(rec: &ByteRecord, column: Option<usize>, message: String) -> TableE
 /// reported where it opens instead of as a short row at the end.
 struct QuoteWatch<R> {
     inner: R,
-    state: Quote,
+    state: Lex,
     /// Line and column (1-based) of the current byte.
     line: u64,
     column: u64,
@@ -174,7 +174,7 @@ struct QuoteWatch<R> {
 }
 
 #[derive(Clone, Copy, PartialEq)]
-enum Quote {
+enum Lex {
     FieldStart,
     Unquoted,
     Quoted,
@@ -185,7 +185,7 @@ impl<R> QuoteWatch<R> {
     fn new(inner: R) -> Self {
         Self {
             inner,
-            state: Quote::FieldStart,
+            state: Lex::FieldStart,
             line: 1,
             column: 0,
             opened: (0, 0),
@@ -195,7 +195,7 @@ impl<R> QuoteWatch<R> {
 
     /// The opening quote of a field still open at the end of the input, if any.
     fn unterminated(&self) -> Option<(u64, u64)> {
-        (self.eof && self.state == Quote::Quoted).then_some(self.opened)
+        (self.eof && self.state == Lex::Quoted).then_some(self.opened)
     }
 }
 
@@ -209,15 +209,15 @@ impl<R: Read> Read for QuoteWatch<R> {
             self.column += 1;
             let end = c == b',' || c == b'\n' || c == b'\r';
             self.state = match (self.state, c) {
-                (Quote::FieldStart, b'"') => {
+                (Lex::FieldStart, b'"') => {
                     self.opened = (self.line, self.column);
-                    Quote::Quoted
+                    Lex::Quoted
                 }
-                (Quote::Quoted, b'"') => Quote::QuotedSawQuote,
-                (Quote::Quoted, _) => Quote::Quoted,
-                (Quote::QuotedSawQuote, b'"') => Quote::Quoted,
-                (_, _) if end => Quote::FieldStart,
-                _ => Quote::Unquoted,
+                (Lex::Quoted, b'"') => Lex::QuotedSawQuote,
+                (Lex::Quoted, _) => Lex::Quoted,
+                (Lex::QuotedSawQuote, b'"') => Lex::Quoted,
+                (_, _) if end => Lex::FieldStart,
+                _ => Lex::Unquoted,
             };
             if c == b'\n' {
                 self.line += 1;

@@ -154,7 +154,7 @@ pub fn check_case(c: &Case, design: bool) -> Result<(), String> {
             Err(FlightError::Param(p)) => return Err(format!("{c:?}: flight says {p}")),
             Err(_) => {}
             Ok(f) => {
-                check_flight(c.kind % 6 == 0, c.gravity, &l, &f)
+                check_flight(matches!(m, Model::Ideal(_)), c.gravity, &l, &f)
                     .map_err(|e| format!("{c:?}: {e}"))?;
                 // the batch path gives the same flight
                 let mut out = [Err(FlightError::NoLanding { searched_s: 0.0 })];
