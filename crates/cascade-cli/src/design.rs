@@ -22,7 +22,7 @@ pub struct DesignArgs {
     #[command(flatten)]
     pub rhythm: RhythmFlags,
 
-    /// Launch angle θ, degrees, in (0, 90] (required without --catch-distance).
+    /// Launch angle θ, degrees, in [1e-6, 90] (required without --catch-distance).
     #[arg(
         long,
         value_name = "DEG",

@@ -1,7 +1,7 @@
 //! The one table from library parameters to the command line's flags.
 //!
 //! The library checks every value against its [`Param`]'s range and says what was wrong
-//! in a [`ParamError`]; here it is only renamed: "--speed must be > 0 m/s and finite,
+//! in a [`ParamError`]; here it is only renamed: "--speed must be in [0.000001, 100000] m/s,
 //! got -1". No range is written in the CLI.
 
 use crate::UserError;

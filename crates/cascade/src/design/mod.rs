@@ -340,7 +340,7 @@ pub struct DesignReport {
 }
 
 /// Designs the launch for a flight of `flight_time_s`, at the launch angle `angle_deg`
-/// (degrees, in (0°, 90°]) or, with `catch_distance_m`, landing that far away (then the
+/// (degrees, in [1e-6°, 90°]) or, with `catch_distance_m`, landing that far away (then the
 /// angle is free, and checked only if given): the ideal launch, the one under `model`,
 /// and the correction between them.
 ///

@@ -186,7 +186,7 @@ pub(crate) fn check_gravity(g: f64) -> Result<f64, FlightError> {
 }
 
 /// A launch angle in radians, checked against [`Param::LaunchAngle`]'s range (which is in
-/// degrees: (0°, 90°]).
+/// degrees: [1e-6°, 90°]).
 pub(crate) fn check_angle_rad(angle_rad: f64) -> Result<f64, ParamError> {
     if angle_rad.is_finite()
         && angle_rad > 0.0
@@ -245,7 +245,7 @@ impl Launch {
         })
     }
 
-    /// A launch with the angle in degrees, ∈ (0°, 90°].
+    /// A launch with the angle in degrees, ∈ [1e-6°, 90°].
     pub fn from_degrees(speed_m_s: f64, angle_deg: f64) -> Result<Self, FlightError> {
         Self::new(speed_m_s, angle_rad_from_degrees(angle_deg)?)
     }
@@ -401,7 +401,7 @@ pub struct ThrowReport {
 }
 
 /// Flies one throw of `speed_m_s` at `angle_deg` under any model: the launch is checked
-/// (speed > 0, angle in (0°, 90°]) and flown back to release height.
+/// (speed and angle in their ranges, [`Param::LaunchSpeed`], [`Param::LaunchAngle`]) and flown back to release height.
 ///
 /// ```
 /// use cascade::flight::{throw, Ideal};
