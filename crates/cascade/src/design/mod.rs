@@ -74,8 +74,53 @@ fn check_angle(a: f64) -> Result<f64, DesignError> {
     Ok(crate::flight::check_angle_rad(a)?)
 }
 
+/// A launch the search or a closed form asks for, where a speed or angle outside its
+/// range means that no allowed launch reaches the target (the error names the target,
+/// not the internal launch).
+fn inner_launch(
+    l: Result<Launch, FlightError>,
+    what: impl Fn() -> String,
+) -> Result<Launch, DesignError> {
+    l.map_err(|e| match e {
+        FlightError::Param(p)
+            if matches!(
+                p.parameter,
+                Param::LaunchSpeed
+                    | Param::LaunchAngle
+                    | Param::HorizontalVelocity
+                    | Param::VerticalVelocity
+            ) =>
+        {
+            DesignError::Unreachable {
+                what: what(),
+                why: format!("it needs a launch outside the allowed ones ({p})"),
+            }
+        }
+        e => e.into(),
+    })
+}
+
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
+}
+
+/// A closed-form or bracketed design is only returned if it re-flies to its target
+/// within this relative residual (a closed form at an extreme of the ranges can lose
+/// digits; a wrong launch is refused, not returned).
+const MAX_RESIDUAL: f64 = 1e-9;
+
+fn accepted(d: Design, what: impl Fn() -> String) -> Result<Design, DesignError> {
+    if d.residual <= MAX_RESIDUAL {
+        Ok(d)
+    } else {
+        Err(DesignError::Unreachable {
+            what: what(),
+            why: format!(
+                "the launch found misses it by {} (relative)",
+                crate::param::short_number(d.residual)
+            ),
+        })
+    }
 }
 
 /// The speed u0* that gives flight time `target_s` at launch angle `angle_rad`.
@@ -87,19 +132,25 @@ pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
     let t = check_time(target_s)?;
     let th = check_angle(angle_rad)?;
     let sin = th.sin();
+    let n = crate::param::short_number;
+    let what = || format!("a flight time of {} s at {}°", n(t), n(th.to_degrees()));
     if let Some(vy) = model.vertical_speed_for_flight_time(t) {
-        let launch = Launch::new(vy / sin, th)?;
+        let launch = inner_launch(Launch::new(vy / sin, th), what)?;
         let flight = model.flight(&launch)?;
-        return Ok(Design {
+        let d = Design {
             launch,
             flight,
             residual: rel(flight.flight_time_s, t),
             iterations: 0,
-        });
+        };
+        return accepted(d, what);
     }
     let g = model.gravity_m_s2();
-    let tf = |u: f64| -> Result<f64, FlightError> {
-        Ok(model.flight(&Launch::new(u, th)?)?.flight_time_s - t)
+    let tf = |u: f64| -> Result<f64, DesignError> {
+        Ok(model
+            .flight(&inner_launch(Launch::new(u, th), what)?)?
+            .flight_time_s
+            - t)
     };
     // Drag only shortens the flight: the ideal speed flies too short, so it brackets from below.
     let lo = g * t / (2.0 * sin);
@@ -111,7 +162,7 @@ pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
         hi *= 2.0;
         if hi > 1e5 {
             return Err(DesignError::Unreachable {
-                what: format!("a flight time of {t} s at {}°", th.to_degrees()),
+                what: what(),
                 why: "even 100 km/s falls short: the drag is too strong".into(),
             });
         }
@@ -130,20 +181,21 @@ pub fn speed_for_flight_time<M: FlightModel + ?Sized>(
         })
         .map(|r| (r.x, r.evaluations));
     if let Some(e) = err {
-        return Err(e.into());
+        return Err(e);
     }
     let (u, n) = root.ok_or_else(|| DesignError::Unreachable {
         what: format!("a flight time of {t} s"),
         why: "the root search failed".into(),
     })?;
-    let launch = Launch::new(u, th)?;
+    let launch = inner_launch(Launch::new(u, th), what)?;
     let flight = model.flight(&launch)?;
-    Ok(Design {
+    let d = Design {
         launch,
         flight,
         residual: rel(flight.flight_time_s, t),
         iterations: evals + n,
-    })
+    };
+    accepted(d, what)
 }
 
 /// The launch (u0*, θ*) whose flight takes `target_s` and lands `distance_m` ≥ 0 away.
@@ -157,23 +209,31 @@ pub fn launch_for_time_and_distance<M: FlightModel + ?Sized>(
     if distance_m == 0.0 {
         return speed_for_flight_time(model, std::f64::consts::FRAC_PI_2, t);
     }
-    let what = || format!("a flight time of {t} s with a catch {distance_m} m away");
+    let n = crate::param::short_number;
+    let what = || {
+        format!(
+            "a flight time of {} s with a catch {} m away",
+            n(t),
+            n(distance_m)
+        )
+    };
     if let (Some(vy), Some(vx)) = (
         model.vertical_speed_for_flight_time(t),
         model.horizontal_speed_for_range(t, distance_m),
     ) {
-        let launch = Launch::from_components(vx, vy)?;
+        let launch = inner_launch(Launch::from_components(vx, vy), what)?;
         let flight = model.flight(&launch)?;
-        return Ok(Design {
+        let d = Design {
             launch,
             flight,
             residual: rel(flight.flight_time_s, t).max(rel(flight.range_m, distance_m)),
             iterations: 0,
-        });
+        };
+        return accepted(d, what);
     }
     let g = model.gravity_m_s2();
     let fly = |vx: f64, vy: f64| -> Result<(f64, f64), DesignError> {
-        let f = model.flight(&Launch::from_components(vx, vy)?)?;
+        let f = model.flight(&inner_launch(Launch::from_components(vx, vy), what)?)?;
         Ok((f.flight_time_s / t - 1.0, f.range_m / distance_m - 1.0))
     };
     let (mut vx, mut vy) = (distance_m / t, 0.5 * g * t);
@@ -207,7 +267,7 @@ pub fn launch_for_time_and_distance<M: FlightModel + ?Sized>(
         vy = ny;
         res = fly(vx, vy)?;
         if res.0.abs().max(res.1.abs()) < 1e-13 || step < 1e-15 {
-            let launch = Launch::from_components(vx, vy)?;
+            let launch = inner_launch(Launch::from_components(vx, vy), what)?;
             let flight = model.flight(&launch)?;
             let residual = rel(flight.flight_time_s, t).max(rel(flight.range_m, distance_m));
             if residual > 1e-12 {
@@ -280,7 +340,7 @@ pub struct DesignReport {
 }
 
 /// Designs the launch for a flight of `flight_time_s`, at the launch angle `angle_deg`
-/// (degrees, in (0°, 90°]) or, with `catch_distance_m`, landing that far away (then the
+/// (degrees, in [1e-6°, 90°]) or, with `catch_distance_m`, landing that far away (then the
 /// angle is free, and checked only if given): the ideal launch, the one under `model`,
 /// and the correction between them.
 ///
