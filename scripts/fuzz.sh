@@ -24,8 +24,15 @@ mkdir -p logs
 status=0
 for t in "${targets[@]}"; do
     mkdir -p "corpus/$t" "seeds/$t"
+    # expressions long enough to reach the length limit (65 536 characters); the
+    # siteswap limit (20 000) is the proptests' (the target's brute force is quadratic)
+    case "$t" in
+        expr) max_len=70000 ;;
+        *) max_len=4096 ;;
+    esac
     if cargo +nightly fuzz run "$t" "corpus/$t" "seeds/$t" -- \
         -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+        -max_len="$max_len" \
         >"logs/$t.log" 2>&1; then
         result=ok
     else

@@ -93,21 +93,35 @@ fn run(cli: Cli) -> Result<u8, UserError> {
     Ok(0)
 }
 
-/// The command line: every flag that takes a value accepts one that starts with '-'
-/// ("-inf", "-1/2"), so a bad value reaches the library's range check ("--speed must
-/// be ..., got -inf") instead of clap's "unexpected argument '-i'".
-fn command() -> clap::Command {
-    fn hyphen_values(cmd: clap::Command) -> clap::Command {
-        cmd.mut_args(|a| {
-            if !a.is_positional() && a.get_action().takes_values() {
-                a.allow_hyphen_values(true)
-            } else {
-                a
-            }
+/// The command line as clap reads it, with a negative-looking value glued to the flag
+/// before it (`--speed -inf` → `--speed=-inf`, `--shard -1/2` → `--shard=-1/2`), so a
+/// bad value reaches the library's range check ("--speed must be ..., got -inf") instead
+/// of clap's "unexpected argument '-i'", while a missing value followed by another flag
+/// (`--speed --angle 45`) is still "a value is required for '--speed'".
+fn glue_negative_values(args: &[String]) -> Vec<String> {
+    let negative = |v: &str| {
+        v.strip_prefix('-').is_some_and(|rest| {
+            rest.starts_with(|c: char| c.is_ascii_digit() || c == '.')
+                || rest.parse::<f64>().is_ok()
         })
-        .mut_subcommands(hyphen_values)
+    };
+    let mut out: Vec<String> = Vec::with_capacity(args.len());
+    let mut i = 0;
+    while i < args.len() {
+        let a = &args[i];
+        let long_flag = a.starts_with("--") && a.len() > 2 && !a.contains('=');
+        match args.get(i + 1) {
+            Some(v) if long_flag && negative(v) => {
+                out.push(format!("{a}={v}"));
+                i += 2;
+            }
+            _ => {
+                out.push(a.clone());
+                i += 1;
+            }
+        }
     }
-    hyphen_values(Cli::command())
+    out
 }
 
 /// How many characters of a long value a message shows.
@@ -140,8 +154,8 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args_os()
         .map(|a| a.to_string_lossy().into_owned())
         .collect();
-    let parsed = command()
-        .try_get_matches_from(&args)
+    let parsed = Cli::command()
+        .try_get_matches_from(glue_negative_values(&args))
         .and_then(|m| Cli::from_arg_matches(&m));
     let cli = match parsed {
         Ok(cli) => cli,
@@ -183,9 +197,51 @@ mod tests {
         );
     }
 
-    /// The clap definition is consistent (no conflicting settings from the hyphen pass).
+    /// The clap definition is consistent.
     #[test]
     fn command_is_valid() {
-        command().debug_assert();
+        Cli::command().debug_assert();
+    }
+
+    /// Negative numbers (also -inf and -1/2) are glued to the flag before them; other
+    /// words that start with '-' stay flags.
+    #[test]
+    fn negative_values_are_glued_to_their_flag() {
+        let args: Vec<String> = [
+            "cascade",
+            "throw",
+            "--speed",
+            "-inf",
+            "--angle",
+            "-1e3",
+            "--gravity",
+            "--json",
+            "--shard",
+            "-1/2",
+            "-5",
+            "--x=-1",
+            "--y",
+            "-.5",
+            "--z",
+            "-nan",
+        ]
+        .map(String::from)
+        .into();
+        assert_eq!(
+            glue_negative_values(&args),
+            [
+                "cascade",
+                "throw",
+                "--speed=-inf",
+                "--angle=-1e3",
+                "--gravity",
+                "--json",
+                "--shard=-1/2",
+                "-5",
+                "--x=-1",
+                "--y=-.5",
+                "--z=-nan",
+            ]
+        );
     }
 }

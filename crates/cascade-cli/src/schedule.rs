@@ -66,7 +66,13 @@ pub fn run(a: ScheduleArgs) -> Result<(), UserError> {
     let launch = a.launch.launch()?;
     let model = a.model.model()?;
     let cascade = Cascade::new(rhythm, model, launch)?;
-    let flags = format!("--cycles {:?} / --step {:?}", a.cycles, a.step);
+    // samples = cycles × period / step: name the flag that set the period too
+    let period = match (a.rhythm.period, a.rhythm.beat) {
+        (Some(p), _) => format!(" of --period {p:?} s"),
+        (None, Some(b)) => format!(" of --beat {b:?} s × --balls {}", a.rhythm.balls),
+        (None, None) => String::new(),
+    };
+    let flags = format!("--cycles {:?}{period} / --step {:?}", a.cycles, a.step);
     let schedule = cascade.schedule(a.cycles, a.step).map_err(|e| match e {
         e @ RhythmError::TooManySamples { .. } => {
             UserError(e.to_string().replacen("cycles / step", &flags, 1))

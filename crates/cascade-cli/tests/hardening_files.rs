@@ -277,7 +277,7 @@ fn item8_schedule_counts_are_bounded() {
         ),
         (
             &["--balls", "3", "--period", "1e308"][..],
-            "more than 1e308 samples",
+            "--period 1e308 s / --step 0.01 asks for more than 1e308 samples",
         ),
         (
             &["--balls", "3", "--beat", "0.3", "--cycles", "1000000"][..],

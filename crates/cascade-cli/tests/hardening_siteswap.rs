@@ -138,7 +138,7 @@ fn item10_long_siteswaps_are_fast_or_refused() {
 fn item03_pattern_results_are_finite_or_refused() {
     refused(
         &["pattern", "3", "--beat", "0.25", "--gravity", "1e308"],
-        &["--gravity must be in (0, 10000] m/s²", "a juggled pattern"],
+        &["--gravity must be in [0.000001, 10000] m/s², got 1e308"],
     );
     refused(
         &["pattern", "3", "--beat", "1e308"],
@@ -166,7 +166,7 @@ fn item03_pattern_results_are_finite_or_refused() {
     );
     // the extremes that are accepted fly finite launches
     for args in [
-        &["pattern", "z", "--beat", "10", "--gravity", "1e4", "--json"][..],
+        &["pattern", "z", "--beat", "10", "--gravity", "500", "--json"][..],
         &[
             "pattern",
             "1",
@@ -194,19 +194,28 @@ fn item03_pattern_results_are_finite_or_refused() {
             );
         }
     }
-    // z (35 beats of 10 s, 350 s of flight) under 1e4 m/s²: without drag the apex is
-    // g·T²/8 = 1e4 · 350² / 8 = 1.53125e8 m
+    // z (35 beats of 10 s, 350 s of flight) under 500 m/s²: without drag the apex is
+    // g·T²/8 = 500 · 350² / 8 = 7.65625e6 m (a vertical speed gT/2 = 87.5 km/s)
     let v = json(&cascade(&[
         "pattern",
         "z",
         "--beat",
         "10",
         "--gravity",
-        "1e4",
+        "500",
         "--json",
     ]));
     let apex = v["throws"][0]["apex_height_m"].as_f64().unwrap();
-    assert!((apex / 1.53125e8 - 1.0).abs() < 1e-9, "{apex}");
+    assert!((apex / 7.65625e6 - 1.0).abs() < 1e-9, "{apex}");
+    // under 1e4 m/s² the same throw needs gT/2 = 1.75e6 m/s, beyond the launch speeds
+    // the models take (1e5 m/s): refused, naming the flags that set the flight
+    refused(
+        &["pattern", "z", "--beat", "10", "--gravity", "1e4"],
+        &[
+            "launch speed must be in [0.000001, 100000] m/s, got 1750000",
+            "--beat",
+        ],
+    );
 }
 
 /// Item 12 (pattern): errors name the flag and its range, not an internal quantity, and

@@ -264,12 +264,10 @@ params! {
 }
 
 /// The beat of a juggled pattern (`pattern::juggle::Timing`), narrower than
-/// [`Param::Beat`]'s: with at most 35 beats per throw and [`PATTERN_GRAVITY`], every
-/// launch, apex and path of the pattern is finite.
+/// [`Param::Beat`]'s: with at most 35 beats per throw and [`Param::Gravity`]'s range,
+/// every launch, apex and path of the pattern is finite (a launch faster than
+/// [`Param::LaunchSpeed`] allows is refused by the design, naming the flags).
 pub const PATTERN_BEAT: Range = Range::new(1e-3, true, 10.0, true).because("a juggled pattern");
-/// Gravity for a juggled pattern (`pattern::juggle::Juggle`), narrower than
-/// [`Param::Gravity`]'s (about 1000 g at most).
-pub const PATTERN_GRAVITY: Range = Range::new(0.0, false, 1e4, true).because("a juggled pattern");
 /// The shortest flight of a juggled pattern's throw, s: it bounds the dwell, and the
 /// launch speed by the hands' distance over it.
 pub const PATTERN_MIN_FLIGHT_S: f64 = 1e-3;

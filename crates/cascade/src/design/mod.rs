@@ -229,7 +229,19 @@ pub fn launch_for_time_and_distance<M: FlightModel + ?Sized>(
             residual: rel(flight.flight_time_s, t).max(rel(flight.range_m, distance_m)),
             iterations: 0,
         };
-        return accepted(d, what);
+        // A near-vertical launch stores its angle within ~1e-16 rad, so its range (u cos θ
+        // T) is only good to ~1e-16 / cos θ of itself: the catch is judged against the
+        // flight's own size, max(distance, apex), not the distance alone.
+        let miss = rel(flight.flight_time_s, t)
+            .max((flight.range_m - distance_m).abs() / distance_m.max(flight.apex_height_m));
+        return accepted(
+            Design {
+                residual: miss,
+                ..d
+            },
+            what,
+        )
+        .map(|_| d);
     }
     let g = model.gravity_m_s2();
     let fly = |vx: f64, vy: f64| -> Result<(f64, f64), DesignError> {

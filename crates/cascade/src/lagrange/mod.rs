@@ -551,7 +551,7 @@ pub fn simulate<S: System>(
     // the grid, the start and the final state; checked in f64 before any count is cast
     let samples = (settings.t_end / settings.sample_dt).floor() + 2.0;
     let values_per_sample = 2 * n + 1;
-    if !(samples * values_per_sample as f64 <= MAX_TRAJECTORY_VALUES as f64) {
+    if samples * values_per_sample as f64 > MAX_TRAJECTORY_VALUES as f64 {
         return Err(LagrangeError::TooManySamples {
             samples,
             coordinates: n,

@@ -49,7 +49,7 @@
 use super::siteswap::ValidSiteswap;
 use crate::design::{launch_for_time_and_distance, DesignError};
 use crate::flight::{FlightModel, Ideal, Launch, Model};
-use crate::param::{Param, ParamError, Range, PATTERN_BEAT, PATTERN_GRAVITY, PATTERN_MIN_FLIGHT_S};
+use crate::param::{Param, ParamError, Range, PATTERN_BEAT, PATTERN_MIN_FLIGHT_S};
 use serde::Serialize;
 use std::io::Write;
 use thiserror::Error;
@@ -374,7 +374,7 @@ impl<M: FlightModel> Juggle<M> {
         hands: Hands,
         model: M,
     ) -> Result<Self, JuggleError> {
-        let g = Param::Gravity.check_in(model.gravity_m_s2(), PATTERN_GRAVITY)?;
+        let g = Param::Gravity.check(model.gravity_m_s2())?;
         let ideal = Ideal::new(g).map_err(|e| JuggleError::Design {
             value: 0,
             hand: 0,
