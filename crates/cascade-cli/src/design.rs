@@ -22,12 +22,14 @@ pub struct DesignArgs {
     #[command(flatten)]
     pub rhythm: RhythmFlags,
 
-    /// Launch angle θ, degrees, in [1e-6, 90] (required without --catch-distance).
+    /// Launch angle θ, degrees, in [1e-6, 90] (required without --catch-distance; with
+    /// it the angle is solved for, so the two cannot be given together).
     #[arg(
         long,
         value_name = "DEG",
         allow_negative_numbers = true,
-        required_unless_present = "catch_distance"
+        required_unless_present = "catch_distance",
+        conflicts_with = "catch_distance"
     )]
     pub angle: Option<f64>,
 

@@ -282,3 +282,43 @@ fn item12_messages_name_flag_position_and_range() {
     let out = String::from_utf8(o.stdout).unwrap();
     assert!(out.contains("\"a \"\"q\"\", b\",5,45,"), "{out}");
 }
+
+/// Item 5: `design --angle 200 --catch-distance 0.3` used to exit 0 with the angle never
+/// looked at. With a catch distance the angle is solved for, so giving both is refused
+/// naming the two flags; an angle alone is checked against its range (degrees in
+/// [1e-6, 90]); and the library checks the angle even when a distance is given.
+#[test]
+fn item5_design_angle_is_checked_or_refused_with_catch_distance() {
+    let rhythm = ["design", "--balls", "3", "--period", "0.9"];
+    let with = |extra: &[&str]| {
+        let mut v = rhythm.to_vec();
+        v.extend_from_slice(extra);
+        cascade(&v)
+    };
+    for angle in ["200", "45"] {
+        refused(
+            &with(&["--angle", angle, "--catch-distance", "0.3"]),
+            &["--angle", "--catch-distance", "cannot be used with"],
+        );
+    }
+    for angle in ["200", "-5", "0", "nan", "inf"] {
+        refused(
+            &with(&["--angle", angle]),
+            &["--angle must be in [0.000001, 90] degrees"],
+        );
+    }
+    // the catch distance alone solves for the angle: finite and inside (0, 90)
+    let out = with(&["--catch-distance", "0.3", "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let a = v["corrected"]["angle_deg"].as_f64().unwrap();
+    assert!(a > 0.0 && a < 90.0, "{a}");
+    // the library itself refuses the bad angle even next to a distance
+    let model = cascade::flight::Ideal::new(9.80665).unwrap();
+    let e = cascade::design::design(&model, 0.9, Some(200.0), Some(0.3)).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("must be in [0.000001, 90] degrees, got 200"),
+        "{e}"
+    );
+}
