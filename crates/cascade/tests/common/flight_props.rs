@@ -120,11 +120,9 @@ fn check_design(
         ));
     }
     if let Some(x) = distance {
-        let miss = if x > 0.0 {
-            rel(f.range_m, x)
-        } else {
-            f.range_m
-        };
+        // judged against the flight's size, as the design judges itself: a near-vertical
+        // launch's range is only good to ~1e-16 / cos θ of itself
+        let miss = (f.range_m - x).abs() / x.max(f.apex_height_m).max(1e-300);
         if miss > 1e-9 {
             return Err(format!(
                 "designed {:?} lands at {} m, not {x}",
