@@ -3,34 +3,10 @@
 //! that look negative reach the range check, long values are not echoed in full, and the
 //! flights CSV reader names the line and column of what is wrong (item 12).
 
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
-fn cascade(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cascade"))
-        .args(args)
-        .output()
-        .expect("run cascade")
-}
-
-fn cascade_stdin(args: &[&str], input: &[u8]) -> Output {
-    use std::io::Write;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cascade"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run cascade");
-    let mut stdin = child.stdin.take().unwrap();
-    // A closed pipe (the binary stopped reading after an error) is not a failure here.
-    let _ = stdin.write_all(input);
-    drop(stdin);
-    child.wait_with_output().unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{cascade, cascade_stdin, stderr};
 
 /// Exit 2 and every needle on stderr.
 fn refused(o: &Output, needles: &[&str]) {

@@ -4,22 +4,10 @@
 //! a singular mass matrix, and messages show only a window of the source (item 12); the
 //! last sample at --t-end is always written (item 13).
 
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn cascade(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cascade"))
-        .args(args)
-        .output()
-        .expect("run cascade")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
+mod common;
+use common::{cascade, stderr, stdout};
 
 fn lagrange(l: &str, extra: &[&str]) -> Output {
     let mut args = vec!["lagrange", "--coords", "x", "--lagrangian", l];

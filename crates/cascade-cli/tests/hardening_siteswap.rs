@@ -1,23 +1,8 @@
 //! Issue 11, the siteswap and pattern items, end to end through the real binary: exit
 //! codes, messages that name the flag (or position) and the range, finite results.
 
-use std::process::{Command, Output};
-
-fn cascade(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cascade"))
-        .args(args)
-        .output()
-        .expect("run cascade")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn json(out: &Output) -> serde_json::Value {
-    assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(out));
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
+mod common;
+use common::{cascade, json, stderr};
 
 /// Every number in a JSON document is finite (serde_json writes NaN and inf as null, so
 /// a null where a number belongs is caught by the callers' field checks too).

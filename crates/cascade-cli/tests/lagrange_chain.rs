@@ -3,23 +3,13 @@
 //! the bound on the number of coordinates and `--tolerance` are checked with the flag
 //! named.
 
-use std::process::{Command, Output};
+mod common;
+use common::{cascade, stderr};
 
 const N: usize = 20;
 const M: f64 = 0.05;
 const L: f64 = 1.0;
 const G: f64 = 9.80665;
-
-fn cascade(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cascade"))
-        .args(args)
-        .output()
-        .expect("run cascade")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
 
 /// The coordinates q1..q20 (angles from the downward vertical) and the chain's
 /// Lagrangian with point masses m at the ends of links of length l: the velocity of mass
