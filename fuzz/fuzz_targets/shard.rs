@@ -7,10 +7,14 @@
 //! no more than N per trial, every moment is finite. Seeds: fuzz/seeds/shard/ (valid
 //! shards to mutate).
 use cascade::flight::{Ideal, Model};
-use cascade::noise::{self, Criteria, MonteCarlo, Noise, Run, Shard};
+use cascade::noise::{self, Criteria, MonteCarlo, Noise, Shard};
 use cascade::pattern::juggle::{Dwell, Hands, Juggle, Timing};
 use cascade::pattern::siteswap::ValidSiteswap;
 use libfuzzer_sys::fuzz_target;
+
+#[path = "../../crates/cascade/tests/common/run_props.rs"]
+mod run_props;
+use run_props::assert_run_is_consistent;
 use std::sync::OnceLock;
 
 /// Shards 0/2, 1/2 and 0/1 of one small run.
@@ -19,8 +23,13 @@ fn valid() -> &'static [Shard] {
     V.get_or_init(|| {
         let model = Model::Ideal(Ideal::new(9.81).unwrap());
         let timing = Timing::new(0.25, Dwell::Ratio(0.65)).unwrap();
-        let j = Juggle::new(ValidSiteswap::parse("3").unwrap(), timing, Hands::default(), model)
-            .unwrap();
+        let j = Juggle::new(
+            ValidSiteswap::parse("3").unwrap(),
+            timing,
+            Hands::default(),
+            model,
+        )
+        .unwrap();
         let mc = MonteCarlo::builder()
             .noise(Noise::default().with_sigma_time_s(0.03).unwrap())
             .criteria(Criteria::default().with_ball_radius_m(0.02).unwrap())
@@ -33,39 +42,6 @@ fn valid() -> &'static [Shard] {
         v.push(mc.run_shard(0, 1, None).unwrap());
         v
     })
-}
-
-fn check(run: &Run) {
-    let c = &run.failures_by_cause;
-    assert_eq!(
-        c.reach as u128 + c.hand_busy as u128 + c.collision as u128,
-        run.failed_trials as u128
-    );
-    assert!(run.failed_trials <= run.trials);
-    let s = &run.survival;
-    assert_eq!(s.len() as u64, run.throws + 1);
-    assert!(s[0] == 1.0 || (run.trials == 0 && s[0] == 0.0));
-    assert!(s.windows(2).all(|w| w[1] <= w[0]), "survival rises");
-    assert!(s.iter().all(|x| (0.0..=1.0).contains(x)));
-    if let Some(m) = run.mean_throws_to_failure {
-        assert!(m >= 0.0 && m <= run.throws as f64 * (1.0 + 1e-12), "{m}");
-    }
-    if let Some(m) = run.median_throws_to_failure {
-        assert!(m <= run.throws);
-    }
-    for h in [&run.timing_error_s, &run.landing_error_m] {
-        let n: u128 = h.counts.iter().map(|&c| c as u128).sum::<u128>()
-            + h.above as u128
-            + h.below as u128;
-        assert_eq!(n, h.count as u128);
-        assert!(n <= run.trials as u128 * run.throws as u128);
-        for x in [h.mean, h.rms, h.sd].into_iter().flatten() {
-            assert!(x.is_finite(), "{x}");
-        }
-        assert!(h.sd.is_none_or(|x| x >= 0.0));
-        assert!(h.bin_edges.iter().all(|x| x.is_finite()));
-    }
-    assert!(run.totals().consistent());
 }
 
 fuzz_target!(|data: &[u8]| {
@@ -89,7 +65,7 @@ fuzz_target!(|data: &[u8]| {
     ];
     for set in &sets {
         if let Ok(run) = noise::merge(set) {
-            check(&run);
+            assert_run_is_consistent(&run);
         }
     }
 });

@@ -14,27 +14,9 @@
 use cascade::pattern::siteswap::{Beat, Siteswap, ValidSiteswap, MAX_PATTERN_CHARS};
 use libfuzzer_sys::fuzz_target;
 
-/// The ball counts of a state: base-36 digits and {n}, brackets and commas skipped.
-fn state_counts(s: &str) -> Vec<u32> {
-    let mut out = Vec::new();
-    let mut chars = s.chars();
-    while let Some(c) = chars.next() {
-        match c {
-            '{' => {
-                let n: String = chars.by_ref().take_while(|&c| c != '}').collect();
-                let v: u32 = n.parse().expect("a count in braces");
-                assert!(v >= 36, "{{{v}}} below 36 in {s}");
-                out.push(v);
-            }
-            '(' | ')' | ',' => {}
-            c => out.push(
-                c.to_digit(36)
-                    .unwrap_or_else(|| panic!("'{c}' in state {s}")),
-            ),
-        }
-    }
-    out
-}
+#[path = "../../crates/cascade/tests/common/siteswap_props.rs"]
+mod siteswap_props;
+use siteswap_props::state_counts;
 
 /// Slots of one period and their throws (value, crosses): async one per beat, sync two
 /// per pair (left, right).

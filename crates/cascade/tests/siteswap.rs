@@ -6,6 +6,10 @@ use cascade::pattern::siteswap::{
 };
 use proptest::prelude::*;
 
+#[path = "common/siteswap_props.rs"]
+mod siteswap_props;
+use siteswap_props::state_counts;
+
 fn valid(p: &str) -> u32 {
     let a = analyze(p).unwrap_or_else(|e| panic!("{p}: {e}"));
     assert!(a.valid, "{p} should be valid: {:?}", a.reason);
@@ -418,24 +422,6 @@ proptest! {
             prop_assert_eq!(orbit_balls, a.balls.unwrap());
         }
     }
-}
-
-/// The ball counts of a state ("11{40}0" → [1, 1, 40, 0]; a synchronous "(1{37},10)"
-/// gives both hands' counts in turn).
-fn state_counts(s: &str) -> Vec<u32> {
-    let mut out = Vec::new();
-    let mut chars = s.chars();
-    while let Some(c) = chars.next() {
-        match c {
-            '{' => {
-                let n: String = chars.by_ref().take_while(|&c| c != '}').collect();
-                out.push(n.parse().unwrap_or_else(|_| panic!("{s}: {{{n}}}")));
-            }
-            '(' | ')' | ',' => {}
-            c => out.push(c.to_digit(36).unwrap_or_else(|| panic!("{s}: '{c}'"))),
-        }
-    }
-    out
 }
 
 /// A count written as a state writes it, independently: base 36 below 36, else {n}.
