@@ -18,6 +18,8 @@ if ! command -v cargo-fuzz >/dev/null 2>&1; then
     cargo install cargo-fuzz --locked
 fi
 cd fuzz
+# glibc's thread-local destructor records are not leaks (see fuzz/lsan.supp)
+export LSAN_OPTIONS="suppressions=$PWD/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 # release with debug assertions and overflow checks (cargo-fuzz's default)
 cargo +nightly fuzz build
 mkdir -p logs
