@@ -18,8 +18,6 @@ if ! command -v cargo-fuzz >/dev/null 2>&1; then
     cargo install cargo-fuzz --locked
 fi
 cd fuzz
-# glibc's thread-local destructor records are not leaks (see fuzz/lsan.supp)
-export LSAN_OPTIONS="suppressions=$PWD/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 # release with debug assertions and overflow checks (cargo-fuzz's default)
 cargo +nightly fuzz build
 mkdir -p logs
@@ -32,9 +30,16 @@ for t in "${targets[@]}"; do
         expr) max_len=70000 ;;
         *) max_len=4096 ;;
     esac
+    # fly_csv runs scoped worker threads on every call; libFuzzer's per-input leak
+    # check races with their teardown (their closures and thread-locals, freed just
+    # after the join) and reports them as leaks: a known false positive of threads
+    # under LeakSanitizer (seen here at 32, 48 and 344 bytes, never on a rerun of the
+    # input), so leak checking is off for that target only.
+    leaks=1
+    if [ "$t" = csv ]; then leaks=0; fi
     if cargo +nightly fuzz run "$t" "corpus/$t" "seeds/$t" -- \
         -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-        -max_len="$max_len" \
+        -max_len="$max_len" -detect_leaks="$leaks" \
         >"logs/$t.log" 2>&1; then
         result=ok
     else
