@@ -353,6 +353,18 @@ impl ParamError {
     }
 }
 
+/// A count that may be huge or infinite, in words ("12", "about 3.2e14", "more than
+/// 1e308"): how the limits' errors say what was asked for.
+pub(crate) fn count_text(x: f64) -> String {
+    if !x.is_finite() {
+        "more than 1e308".into()
+    } else if x < 1e15 {
+        format!("{}", x.floor())
+    } else {
+        format!("about {x:.1e}")
+    }
+}
+
 /// `v` as the shortest round-trip decimal, in exponent form when plain digits would be
 /// long (1e308 is "1e308", not 309 digits).
 pub fn short_number(v: f64) -> String {

@@ -93,7 +93,7 @@ pub enum LagrangeError {
     Param(#[from] ParamError),
     /// The trajectory would hold more numbers than [`MAX_TRAJECTORY_VALUES`]: samples ×
     /// (2n + 1) values (t, q, q̇ at every sample).
-    #[error("t_end / sample_dt asks for {} samples of {values_per_sample} values (t and {coordinates} coordinates with their velocities), {} numbers; at most {} are kept", count_text(*.samples), count_text(*.samples * *.values_per_sample as f64), MAX_TRAJECTORY_VALUES)]
+    #[error("t_end / sample_dt asks for {} samples of {values_per_sample} values (t and {coordinates} coordinates with their velocities), {} numbers; at most {} are kept", crate::param::count_text(*.samples), crate::param::count_text(*.samples * *.values_per_sample as f64), MAX_TRAJECTORY_VALUES)]
     TooManySamples {
         /// Samples asked for, t_end / sample_dt + 2 (may be infinite).
         samples: f64,
@@ -102,17 +102,6 @@ pub enum LagrangeError {
         /// Numbers per sample, 2n + 1.
         values_per_sample: usize,
     },
-}
-
-/// A count that may be huge or infinite, in words.
-fn count_text(x: f64) -> String {
-    if !x.is_finite() || x > 1e300 {
-        "more than 1e300".into()
-    } else if x < 1e15 {
-        format!("{}", x.floor())
-    } else {
-        format!("about {x:.1e}")
-    }
 }
 
 /// The most numbers a [`Trajectory`] holds, samples × (2n + 1): 2·10⁷ numbers, 160 MB

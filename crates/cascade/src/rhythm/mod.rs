@@ -32,13 +32,13 @@ pub enum RhythmError {
     #[error("{0}")]
     Param(#[from] ParamError),
     /// A schedule would hold too many sample times.
-    #[error("cycles / step asks for {} samples; at most 10 000 000 are allowed", count_text(*.samples))]
+    #[error("cycles / step asks for {} samples; at most 10 000 000 are allowed", crate::param::count_text(*.samples))]
     TooManySamples {
         /// The samples asked for (may be infinite).
         samples: f64,
     },
     /// A schedule would hold too many rows: samples × balls in flight at once.
-    #[error("cycles / step asks for {} samples of up to {} balls in flight, {} rows; at most 10 000 000 are allowed", count_text(*.samples), count_text(*.in_flight), count_text(*.samples * *.in_flight))]
+    #[error("cycles / step asks for {} samples of up to {} balls in flight, {} rows; at most 10 000 000 are allowed", crate::param::count_text(*.samples), crate::param::count_text(*.in_flight), crate::param::count_text(*.samples * *.in_flight))]
     TooManyRows {
         /// The samples asked for.
         samples: f64,
@@ -48,17 +48,6 @@ pub enum RhythmError {
     /// The flight model failed.
     #[error(transparent)]
     Flight(#[from] FlightError),
-}
-
-/// A count that may be huge or infinite, in words ("12", "about 3.2e14", "more than 1e300").
-fn count_text(x: f64) -> String {
-    if !x.is_finite() {
-        "more than 1e308".into()
-    } else if x < 1e15 {
-        format!("{}", x.floor())
-    } else {
-        format!("about {x:.1e}")
-    }
 }
 
 /// The timing of an n-ball pattern: balls, beat and dwell (and the period as given, if
