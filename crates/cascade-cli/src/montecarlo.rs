@@ -161,12 +161,7 @@ pub struct MonteCarloArgs {
 
     /// Run only slice I of N of the trials and print the shard document (for `cascade
     /// merge`; it is JSON with or without --json).
-    #[arg(
-        long,
-        value_name = "I/N",
-        conflicts_with_all = ["sweep", "plot"],
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "I/N", conflicts_with_all = ["sweep", "plot"])]
     pub shard: Option<String>,
 
     /// Write the result (a run's or a sweep's JSON) to this file as well, or the shard
