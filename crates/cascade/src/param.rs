@@ -169,6 +169,19 @@ params! {
     /// Launch angle θ above the horizontal. The lower bound (a micro-degree) keeps
     /// u0 sin θ a normal number, so the flight time is > 0 for every speed.
     LaunchAngle => "launch angle", "degrees", Range::new(1e-6, true, 90.0, true);
+    /// Launch elevation θ above the horizontal for a throw in space: negative is thrown
+    /// downward; straight down (-90°) is excluded, straight up (90°) allowed.
+    Elevation => "launch elevation", "degrees", Range::new(-90.0, false, 90.0, true);
+    /// Launch azimuth φ in the horizontal plane, from +x toward +z.
+    Azimuth => "launch azimuth", "degrees", Range::new(-360.0, true, 360.0, true);
+    /// Catch height relative to the release point (any sign). A thousand kilometres:
+    /// far beyond any throw, and every flight to it stays finite.
+    CatchHeight => "catch height", "m", Range::new(-1e6, true, 1e6, true);
+    /// A coordinate of a point in space (release, catch, target), m.
+    Position => "position coordinate", "m", Range::new(-1e6, true, 1e6, true);
+    /// A component of a constant wind. A kilometre per second: ten times the strongest
+    /// gust ever measured, and the air-relative speed stays within the launch speed's range.
+    Wind => "wind component", "m/s", Range::new(-1e3, true, 1e3, true);
     /// Horizontal launch velocity u0 cos θ.
     HorizontalVelocity => "horizontal launch velocity", "m/s", Range::at_least(0.0);
     /// Vertical launch velocity u0 sin θ.

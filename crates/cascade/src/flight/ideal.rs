@@ -5,9 +5,16 @@
 //! R = u0² sin 2θ / g. The paper's eq. (9) prints the range as "u0 sin²θ / g", which is
 //! wrong (see the errata); this is the correct form. The landing speed is u0 and the
 //! landing angle θ (the flight is symmetric about its apex).
+//!
+//! To a catch height h (relative to the release, any launch elevation): y(T) = h on the way
+//! down is the larger root of g T²/2 - v0y T + h = 0, T = (v0y + sqrt(v0y² - 2gh))/g,
+//! taken as 2h/(v0y - sqrt(v0y² - 2gh)) for a downward launch (no cancellation); the
+//! landing velocity is (v0x, -sqrt(v0y² - 2gh)).
 
+use super::space::sane_flight_to;
 use super::{
-    check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Launch, State,
+    check_gravity, check_tau, sane_flight, Catch, Flight, FlightError, FlightModel, Launch,
+    PlanarFlight, State,
 };
 
 /// Projectile motion in a vacuum. Valid for any speed; the reference model of the paper.
@@ -65,6 +72,52 @@ impl FlightModel for Ideal {
                 landing_angle_rad: launch.angle_rad(),
             },
         )
+    }
+
+    fn feels_air(&self) -> bool {
+        false
+    }
+
+    fn flight_to(&self, launch: &Launch, catch: Catch) -> Result<PlanarFlight, FlightError> {
+        if catch.updraft_m_s != 0.0 {
+            return Err(FlightError::WindWithoutAir { model: self.name() });
+        }
+        let (vx, vy, g, h) = (
+            launch.vx_m_s(),
+            launch.vy_m_s(),
+            self.gravity_m_s2,
+            catch.height_m,
+        );
+        let apex_h = vy * vy / (2.0 * g);
+        let unreachable = FlightError::CatchUnreachable {
+            catch_height_m: h,
+            apex_height_m: (vy > 0.0).then_some(apex_h),
+            elevation_deg: launch.angle_deg(),
+        };
+        if (vy <= 0.0 && h >= 0.0) || (vy > 0.0 && h >= apex_h) {
+            return Err(unreachable);
+        }
+        let disc = vy * vy - 2.0 * g * h;
+        if disc <= 0.0 {
+            // h below the apex by less than rounding: the catch is at the apex
+            return Err(unreachable);
+        }
+        let root = disc.sqrt();
+        let t = if vy >= 0.0 {
+            (vy + root) / g
+        } else {
+            2.0 * h / (vy - root)
+        };
+        let f = PlanarFlight {
+            flight_time_s: t,
+            apex_time_s: (vy > 0.0).then(|| vy / g),
+            apex_height_m: (vy > 0.0).then_some(apex_h),
+            // at release height the summary's own form, so the planar results are kept
+            distance_m: if h == 0.0 { 2.0 * vx * vy / g } else { vx * t },
+            landing_vx_m_s: vx,
+            landing_vy_m_s: -root,
+        };
+        sane_flight_to(self, None, launch, catch, f)
     }
 
     /// v0y = g T / 2 (eq. 6 solved for the launch).

@@ -29,6 +29,7 @@
 //! assert!(quad.flight_time_s < ideal.flight_time_s);
 //! ```
 
+mod aim;
 mod ball;
 mod hodograph;
 mod ideal;
@@ -36,13 +37,16 @@ mod lanes;
 mod linear;
 mod quadratic;
 mod series;
+pub mod space;
 pub mod table;
 
+pub use aim::{Aim, AimAtSpeed};
 pub use ball::{Air, Ball, BallDrag, DragCoefficient};
 pub use hodograph::Hodograph;
 pub use ideal::Ideal;
 pub use linear::LinearDrag;
 pub use quadratic::{QuadraticDrag, QuadraticMethod};
+pub use space::{Catch, Flight3, Launch3, PlanarFlight, Space, State3, Vec3};
 
 use crate::integrate::IntegrateError;
 use crate::param::{Param, ParamError};
@@ -63,6 +67,42 @@ pub enum FlightError {
     NoLanding {
         /// How long was searched, s.
         searched_s: f64,
+    },
+    /// The ball never reaches its catch height while descending: the height is at or
+    /// above the apex, or the throw starts level or downward and the height is not below
+    /// the release.
+    #[error("{}", self.catch_message())]
+    CatchUnreachable {
+        /// The catch height relative to the release, m.
+        catch_height_m: f64,
+        /// The apex height above the release, m (`None`: the throw starts level or
+        /// downward and has no apex).
+        apex_height_m: Option<f64>,
+        /// The launch elevation, degrees.
+        elevation_deg: f64,
+    },
+    /// The ball did not come down to its catch height within the time searched (an
+    /// updraft at least as fast as its fall, say).
+    #[error("the ball did not come down to the catch height {} m within {} s", crate::param::short_number(*catch_height_m), crate::param::short_number(*searched_s))]
+    NoCatch {
+        /// The catch height relative to the release, m.
+        catch_height_m: f64,
+        /// How long was searched, s.
+        searched_s: f64,
+    },
+    /// Wind was given for a model without air ([`Ideal`]): it would change nothing.
+    #[error("wind needs a drag model: the {model} model has no air for it to act on")]
+    WindWithoutAir {
+        /// The model's name.
+        model: &'static str,
+    },
+    /// This model cannot compute what was asked (a catch height, an updraft).
+    #[error("the {model} model does not support {what}")]
+    Unsupported {
+        /// The model's name.
+        model: &'static str,
+        /// What it cannot do.
+        what: &'static str,
     },
     /// Every parameter is inside its range, but this combination of them cannot be
     /// computed to finite, physically consistent numbers by this model (an extreme
@@ -85,6 +125,32 @@ pub enum FlightError {
 }
 
 impl FlightError {
+    fn catch_message(&self) -> String {
+        let FlightError::CatchUnreachable {
+            catch_height_m,
+            apex_height_m,
+            elevation_deg,
+        } = self
+        else {
+            return String::new();
+        };
+        let n = crate::param::short_number;
+        match apex_height_m {
+            Some(apex) => format!(
+                "the catch height {} m is not below the apex, {} m above the release: \
+                 the ball never comes down to it",
+                n(*catch_height_m),
+                n(*apex)
+            ),
+            None => format!(
+                "a throw at {}° starts level or downward and never rises: the catch height \
+                 must be below the release (0 m), got {} m",
+                n(*elevation_deg),
+                n(*catch_height_m)
+            ),
+        }
+    }
+
     fn unresolved_message(&self) -> String {
         let FlightError::Unresolved {
             model,
@@ -245,9 +311,55 @@ impl Launch {
         })
     }
 
-    /// A launch with the angle in degrees, ∈ [1e-6°, 90°].
+    /// A launch with the angle in degrees, ∈ [1e-6°, 90°]. The components are formed
+    /// from the degrees (see [`space::sin_cos_deg`]), so that u0 cos θ keeps its relative
+    /// precision near 90°.
     pub fn from_degrees(speed_m_s: f64, angle_deg: f64) -> Result<Self, FlightError> {
-        Self::new(speed_m_s, angle_rad_from_degrees(angle_deg)?)
+        let angle_rad = angle_rad_from_degrees(angle_deg)?;
+        Param::LaunchSpeed.check(speed_m_s)?;
+        Ok(Self::from_parts(speed_m_s, angle_rad, angle_deg))
+    }
+
+    /// A launch at any elevation in (-90°, 90°] ([`Param::Elevation`]), degrees: negative
+    /// is thrown downward. Components formed from the degrees, as in
+    /// [`Launch::from_degrees`].
+    pub fn elevated_degrees(speed_m_s: f64, elevation_deg: f64) -> Result<Self, FlightError> {
+        Param::LaunchSpeed.check(speed_m_s)?;
+        Param::Elevation.check(elevation_deg)?;
+        let angle_rad = if elevation_deg == 90.0 {
+            std::f64::consts::FRAC_PI_2
+        } else {
+            elevation_deg.to_radians()
+        };
+        Ok(Self::from_parts(speed_m_s, angle_rad, elevation_deg))
+    }
+
+    fn from_parts(speed_m_s: f64, angle_rad: f64, angle_deg: f64) -> Self {
+        let (sin, cos) = space::sin_cos_deg(angle_deg);
+        Self {
+            speed_m_s,
+            angle_rad,
+            vx_m_s: speed_m_s * cos,
+            vy_m_s: speed_m_s * sin,
+        }
+    }
+
+    /// A launch from its velocity in its vertical plane: horizontal `vx_m_s` ≥ 0 and
+    /// vertical `vy_m_s` of any sign (m/s), speed in [`Param::LaunchSpeed`]'s range. The
+    /// elevation is atan2(vy, vx) ∈ [-90°, 90°] (straight down is allowed here: an
+    /// air-relative launch under wind can be). The components are kept exactly.
+    pub fn from_velocity(vx_m_s: f64, vy_m_s: f64) -> Result<Self, FlightError> {
+        Param::HorizontalVelocity.check(vx_m_s)?;
+        if !vy_m_s.is_finite() {
+            return Err(Param::Elevation.check(f64::NAN).unwrap_err().into());
+        }
+        let speed_m_s = Param::LaunchSpeed.check(vx_m_s.hypot(vy_m_s))?;
+        Ok(Self {
+            speed_m_s,
+            angle_rad: vy_m_s.atan2(vx_m_s),
+            vx_m_s,
+            vy_m_s,
+        })
     }
 
     /// A launch from its velocity components (vx ≥ 0, vy > 0), m/s.
@@ -375,6 +487,42 @@ pub trait FlightModel: Send + Sync {
     /// collision checks); `None` by default.
     fn ball_radius_m(&self) -> Option<f64> {
         None
+    }
+
+    /// Whether the model has air for a wind to act on: `false` for [`Ideal`] only.
+    fn feels_air(&self) -> bool {
+        true
+    }
+
+    /// The flight of an air-relative launch at any elevation (see
+    /// [`Launch::from_velocity`]) in its vertical plane, to a [`Catch`]: the first time
+    /// after release at which the ball is at the catch height while descending. This is
+    /// what every flight in space comes down to ([`Space`]).
+    ///
+    /// The default covers only what [`FlightModel::flight`] does (an upward launch
+    /// caught at release height without updraft); every built-in model overrides it.
+    fn flight_to(&self, launch: &Launch, catch: Catch) -> Result<PlanarFlight, FlightError> {
+        if catch.height_m == 0.0 && catch.updraft_m_s == 0.0 && launch.vy_m_s() > 0.0 {
+            return Ok(PlanarFlight::from_flight(&self.flight(launch)?, launch));
+        }
+        Err(FlightError::Unsupported {
+            model: self.name(),
+            what: "a catch height, a downward launch or an updraft",
+        })
+    }
+
+    /// The flights of many launches to their catches into `out` (all three the same
+    /// length), each exactly as [`FlightModel::flight_to`] gives it; models with a
+    /// batched kernel override this.
+    fn flights_to(
+        &self,
+        launches: &[Launch],
+        catches: &[Catch],
+        out: &mut [Result<PlanarFlight, FlightError>],
+    ) {
+        for ((l, c), o) in launches.iter().zip(catches).zip(out.iter_mut()) {
+            *o = self.flight_to(l, *c);
+        }
     }
 }
 
@@ -566,6 +714,20 @@ impl FlightModel for Model {
     }
     fn ball_radius_m(&self) -> Option<f64> {
         self.inner().ball_radius_m()
+    }
+    fn feels_air(&self) -> bool {
+        self.inner().feels_air()
+    }
+    fn flight_to(&self, launch: &Launch, catch: Catch) -> Result<PlanarFlight, FlightError> {
+        self.inner().flight_to(launch, catch)
+    }
+    fn flights_to(
+        &self,
+        launches: &[Launch],
+        catches: &[Catch],
+        out: &mut [Result<PlanarFlight, FlightError>],
+    ) {
+        self.inner().flights_to(launches, catches, out)
     }
 }
 
