@@ -40,7 +40,7 @@
 //! the same quadrature in 40-digit arithmetic and checked against a Taylor ODE solver.
 
 use super::lanes::{self, Lanes, LANES};
-use super::{Flight, FlightError};
+use super::{Flight, FlightError, PlanarFlight};
 use crate::param::Param;
 use std::sync::OnceLock;
 
@@ -409,6 +409,50 @@ impl Hodograph {
             return unsafe { flight_avx2(plan, g, b, vx, vy) };
         }
         flight_with(plan, g, b, vx, vy)
+    }
+
+    /// Whether the quadrature keeps its accuracy for a launch (vx, vy) under gravity g and
+    /// drag rate b: q² = b u0²/g up to 1e6, launch angles from 0.01° (vy/u0 ≥ 1.7e-4).
+    /// Beyond, the terms of the quadrature cancel (the landing sits ever closer to the
+    /// real singularity, or the whole flight to s = 0), and the model integrates instead.
+    pub fn applies(g: f64, b: f64, vx: f64, vy: f64) -> bool {
+        let u2 = vx * vx + vy * vy;
+        b * u2 <= 1e6 * g && vy * vy >= 3e-8 * u2
+    }
+
+    /// The flight of a launch (vx > 0, vy of any sign; m/s) to the catch height
+    /// `catch_height_m` relative to the release (see [`crate::flight::Catch`]; no updraft).
+    pub fn flight_to(
+        &self,
+        g: f64,
+        b: f64,
+        vx: f64,
+        vy: f64,
+        catch_height_m: f64,
+    ) -> Result<PlanarFlight, FlightError> {
+        if catch_height_m == 0.0 && vy > 0.0 {
+            let f = self.flight(g, b, vx, vy);
+            let launch = crate::flight::Launch::from_velocity(vx, vy)?;
+            return Ok(PlanarFlight::from_flight(&f, &launch));
+        }
+        Err(FlightError::Unsupported {
+            model: "quadratic",
+            what: "a catch height by the hodograph (not yet)",
+        })
+    }
+
+    /// The flights of many launches `(vx, vy, catch height)` (as [`Hodograph::flight_to`])
+    /// into `out` (the shorter length).
+    pub fn flights_to(
+        &self,
+        g: f64,
+        b: f64,
+        launches: &[(f64, f64, f64)],
+        out: &mut [Result<PlanarFlight, FlightError>],
+    ) {
+        for (&(vx, vy, h), o) in launches.iter().zip(out.iter_mut()) {
+            *o = self.flight_to(g, b, vx, vy, h);
+        }
     }
 
     /// The flights of many launches `(vx, vy)` (as [`Hodograph::flight`]) into `out`,

@@ -255,14 +255,8 @@ fn integrate_quadratic(
     Ok(unscaled(f, time_s, length_m, v))
 }
 
-/// Where the hodograph quadrature keeps its accuracy (agreement with the integrator at
-/// 1e-14 to within 1e-11): q² = b u0²/g up to 1e6, launch angles from 0.01°
-/// (vy/u0 ≥ 1.7e-4). Beyond, the terms of the quadrature cancel (the landing sits ever
-/// closer to the real singularity, or the whole flight to s = 0), and the model
-/// integrates instead.
 fn hodograph_applies(g: f64, b: f64, vx: f64, vy: f64) -> bool {
-    let u2 = vx * vx + vy * vy;
-    b * u2 <= 1e6 * g && vy * vy >= 3e-8 * u2
+    Hodograph::applies(g, b, vx, vy)
 }
 
 fn flight_from<S: OdeSystem<[f64; 4]>>(
