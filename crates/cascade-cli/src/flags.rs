@@ -44,6 +44,10 @@ pub const FLAGS: &[(Param, &str)] = &[
     (Param::SampleStep, "--step"),
     (Param::Cycles, "--cycles"),
     (Param::Periods, "--periods"),
+    (Param::Azimuth, "--azimuth"),
+    (Param::CatchHeight, "--catch-height"),
+    (Param::Position, "--from"),
+    (Param::Wind, "--wind"),
 ];
 
 /// The flag of `p`: from `overrides` (a command whose flag for it differs), else the

@@ -15,6 +15,7 @@ mod reproduce;
 mod rhythm_flags;
 mod schedule;
 mod siteswap;
+mod space_flags;
 mod stability;
 mod throw;
 

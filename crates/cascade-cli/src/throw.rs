@@ -1,23 +1,45 @@
-//! `cascade throw`: one flight, as text or JSON.
+//! `cascade throw`: one flight in space, as text or JSON.
 
+use crate::flags::named;
 use crate::model_flags::ModelFlags;
 use crate::outln;
 use crate::output::sig;
+use crate::space_flags::{ThrowPlace, WindFlag};
 use crate::UserError;
-use cascade::flight::{throw, FlightModel, Launch};
+use cascade::flight::space::ThrowSpec;
+use cascade::flight::{FlightModel, Launch};
+use cascade::param::Param;
 use clap::Args;
 use serde_json::{json, Map, Value};
 
-/// Fly one throw from its launch speed and angle.
+/// Fly one throw from its launch speed, elevation and azimuth.
 ///
-/// Prints the flight time (back to release height), apex time and height, range,
-/// landing speed and landing angle below the horizontal.
+/// Prints the flight time to the catch, apex time and height (none for a throw that starts
+/// level or downward), range (the horizontal distance from release to catch), landing
+/// speed and angle below the horizontal, and the launch velocity, catch point and catch
+/// velocity in space (x horizontal, y up, z the depth). By default the throw is the
+/// paper's: from the origin at azimuth 0, caught at release height, in still air.
 ///
-/// Example: cascade throw --speed 6 --angle 50 --gravity 9.8 --quadratic-drag 0.01
+/// Examples:
+///   cascade throw --speed 6 --angle 50 --gravity 9.8 --quadratic-drag 0.01
+///   cascade throw --speed 3 --angle -10 --from 0,1.2,0 --catch-height -0.4 --azimuth 30
+///   cascade throw --speed 6 --angle 70 --quadratic-drag 0.01 --wind 2,0,-1
 #[derive(Args, Debug)]
 pub struct ThrowArgs {
+    /// Launch speed u0, m/s, in [1e-6, 1e5].
+    #[arg(long, value_name = "M_S", allow_negative_numbers = true)]
+    pub speed: f64,
+
+    /// Launch elevation θ above the horizontal, degrees, in (-90, 90] (negative: thrown
+    /// downward, which needs a negative --catch-height).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub angle: f64,
+
     #[command(flatten)]
-    pub launch: LaunchFlags,
+    pub place: ThrowPlace,
+
+    #[command(flatten)]
+    pub wind: WindFlag,
 
     #[command(flatten)]
     pub model: ModelFlags,
@@ -27,7 +49,7 @@ pub struct ThrowArgs {
     pub json: bool,
 }
 
-/// The launch flags shared by every command that takes one throw.
+/// The launch flags shared by every command that takes one planar throw.
 #[derive(Args, Debug, Clone, Copy)]
 pub struct LaunchFlags {
     /// Launch speed u0, m/s, in [1e-6, 1e5].
@@ -46,9 +68,29 @@ impl LaunchFlags {
     }
 }
 
+/// `[x, y, z]` with `digits` significant digits each.
+fn triple(v: [f64; 3], digits: usize) -> String {
+    format!(
+        "({}, {}, {})",
+        sig(v[0], digits),
+        sig(v[1], digits),
+        sig(v[2], digits)
+    )
+}
+
 pub fn run(a: ThrowArgs) -> Result<(), UserError> {
     let model = a.model.model()?;
-    let r = throw(&model, a.launch.speed, a.launch.angle)?;
+    let space = a.wind.space(model)?;
+    let spec = ThrowSpec {
+        speed_m_s: a.speed,
+        elevation_deg: a.angle,
+        azimuth_deg: a.place.azimuth,
+        from_m: a.place.from,
+        catch_height_m: a.place.catch_height,
+    };
+    let r = space
+        .throw(&spec)
+        .map_err(|e| named(e, &[(Param::Elevation, "--angle")]))?;
     let mut obj = Map::new();
     a.model.describe(&model, r.speed_m_s, &mut obj);
     if let Value::Object(m) = json!(r) {
@@ -70,22 +112,33 @@ pub fn run(a: ThrowArgs) -> Result<(), UserError> {
     };
     outln!("model           {}{drag}", model.name());
     outln!("gravity         {} m/s²", model.gravity_m_s2());
+    if a.wind.wind.is_some() {
+        outln!("wind            {} m/s", triple(r.wind_m_s, 10));
+    }
     outln!(
-        "launch          {} m/s at {}° above the horizontal",
+        "launch          {} m/s at {}° above the horizontal, azimuth {}°",
         r.speed_m_s,
-        r.angle_deg
+        r.angle_deg,
+        r.azimuth_deg
+    );
+    outln!("from            {} m", triple(r.release_position_m, 10));
+    outln!(
+        "catch height    {} m (relative to the release)",
+        r.catch_height_m
     );
     outln!("flight time     {} s", sig(r.flight_time_s, 10));
-    outln!(
-        "apex            {} m at {} s",
-        sig(r.apex_height_m, 10),
-        sig(r.apex_time_s, 10)
-    );
-    outln!("range           {} m", sig(r.range_m, 10));
+    match (r.apex_height_m, r.apex_time_s) {
+        (Some(h), Some(t)) => outln!("apex            {} m at {} s", sig(h, 10), sig(t, 10)),
+        _ => outln!("apex            none (the throw starts level or downward)"),
+    }
+    outln!("range           {} m (horizontal)", sig(r.range_m, 10));
     outln!(
         "landing         {} m/s at {}° below the horizontal",
         sig(r.landing_speed_m_s, 10),
         sig(r.landing_angle_deg, 10)
     );
+    outln!("launch velocity {} m/s", triple(r.launch_velocity_m_s, 10));
+    outln!("catch point     {} m", triple(r.landing_position_m, 10));
+    outln!("catch velocity  {} m/s", triple(r.landing_velocity_m_s, 10));
     Ok(())
 }

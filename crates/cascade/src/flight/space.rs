@@ -492,6 +492,114 @@ impl<M: FlightModel> Space<M> {
     }
 }
 
+/// One throw in space as a user gives it: speed, elevation and azimuth (degrees), release
+/// point and catch height. [`ThrowSpec::default`] is the paper's planar throw: azimuth 0
+/// from the origin, caught at release height.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ThrowSpec {
+    /// Launch speed u0, m/s ([`Param::LaunchSpeed`]).
+    pub speed_m_s: f64,
+    /// Elevation θ above the horizontal, degrees ([`Param::Elevation`]).
+    pub elevation_deg: f64,
+    /// Azimuth φ from +x toward +z, degrees ([`Param::Azimuth`]).
+    pub azimuth_deg: f64,
+    /// Release point, m ([`Param::Position`] each).
+    pub from_m: Vec3,
+    /// Catch height relative to the release, m ([`Param::CatchHeight`]).
+    pub catch_height_m: f64,
+}
+
+impl ThrowSpec {
+    /// A throw of `speed_m_s` at `elevation_deg`, azimuth 0 from the origin, caught at
+    /// release height.
+    pub fn new(speed_m_s: f64, elevation_deg: f64) -> Self {
+        Self {
+            speed_m_s,
+            elevation_deg,
+            azimuth_deg: 0.0,
+            from_m: [0.0; 3],
+            catch_height_m: 0.0,
+        }
+    }
+}
+
+/// One throw in space, as given and as it flies: the launch, the flight summary and the
+/// catch (positions absolute: the release point plus the flight). Fields are in the
+/// order of the JSON keys: the planar report's first, then the space's.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SpaceThrowReport {
+    /// Launch speed u0, m/s, as given.
+    pub speed_m_s: f64,
+    /// Elevation θ, degrees, as given.
+    pub angle_deg: f64,
+    /// Time from release to the catch, s.
+    pub flight_time_s: f64,
+    /// Time from release to the apex, s (`null` for a throw that starts level or downward).
+    pub apex_time_s: Option<f64>,
+    /// Apex height above the release, m (`null` likewise).
+    pub apex_height_m: Option<f64>,
+    /// Horizontal distance from release to catch, m.
+    pub range_m: f64,
+    /// Speed at the catch, m/s.
+    pub landing_speed_m_s: f64,
+    /// Angle of the catch velocity below the horizontal, degrees.
+    pub landing_angle_deg: f64,
+    /// Azimuth φ, degrees, as given.
+    pub azimuth_deg: f64,
+    /// Catch height relative to the release, m.
+    pub catch_height_m: f64,
+    /// Release point, m.
+    pub release_position_m: Vec3,
+    /// The wind, m/s.
+    pub wind_m_s: Vec3,
+    /// Launch velocity, m/s.
+    pub launch_velocity_m_s: Vec3,
+    /// Catch position, m.
+    pub landing_position_m: Vec3,
+    /// Velocity at the catch, m/s.
+    pub landing_velocity_m_s: Vec3,
+}
+
+impl<M: FlightModel> Space<M> {
+    /// Flies one throw as a user gives it: every value checked (naming its parameter and
+    /// range), the flight to the catch height, positions absolute.
+    ///
+    /// ```
+    /// use cascade::flight::{Ideal, Space};
+    /// use cascade::flight::space::ThrowSpec;
+    /// let space = Space::new(Ideal::new(9.8).unwrap());
+    /// let spec = ThrowSpec { catch_height_m: -0.5, from_m: [0.0, 1.0, 0.0], ..ThrowSpec::new(4.0, 60.0) };
+    /// let r = space.throw(&spec).unwrap();
+    /// // y(T) = -0.5: T = (v0y + sqrt(v0y² + 2 g 0.5))/g
+    /// let vy = 4.0 * 60f64.to_radians().sin();
+    /// assert!((r.flight_time_s - (vy + (vy * vy + 9.8).sqrt()) / 9.8).abs() < 1e-15);
+    /// assert_eq!(r.landing_position_m[1], 0.5);
+    /// ```
+    pub fn throw(&self, spec: &ThrowSpec) -> Result<SpaceThrowReport, FlightError> {
+        let from = check_vec3(Param::Position, spec.from_m)?;
+        let launch = Launch3::from_degrees(spec.speed_m_s, spec.elevation_deg, spec.azimuth_deg)?;
+        let f = self.flight(&launch, spec.catch_height_m)?;
+        let p = f.landing_position_m;
+        Ok(SpaceThrowReport {
+            speed_m_s: spec.speed_m_s,
+            angle_deg: spec.elevation_deg,
+            flight_time_s: f.flight_time_s,
+            apex_time_s: f.apex_time_s,
+            apex_height_m: f.apex_height_m,
+            range_m: f.range_m(),
+            landing_speed_m_s: f.landing_speed_m_s(),
+            landing_angle_deg: f.landing_angle_deg(),
+            azimuth_deg: spec.azimuth_deg,
+            catch_height_m: spec.catch_height_m,
+            release_position_m: from,
+            wind_m_s: self.wind_m_s,
+            launch_velocity_m_s: launch.velocity_m_s(),
+            landing_position_m: [from[0] + p[0], from[1] + p[1], from[2] + p[2]],
+            landing_velocity_m_s: f.landing_velocity_m_s,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -9,6 +9,14 @@
 //! rows in input order. A bad row stops the run with its line and column, an
 //! unterminated quote with the line and column where it opens.
 //!
+//! In space ([`fly_space_csv`]): the optional columns `azimuth_deg` ([`Param::Azimuth`],
+//! default 0) and `catch_height_m` ([`Param::CatchHeight`], relative to the release,
+//! default 0) and a wind make every row a throw in space ([`super::Space`]); `angle_deg`
+//! is then the elevation, (-90°, 90°]. The output then also adds [`SPACE_COLUMNS`]: the
+//! launch velocity, the catch position relative to the release and the velocity at the
+//! catch, [x, y, z] each (y up, z the depth); `range_m` is the horizontal distance, and
+//! the apex columns are empty for a throw that starts level or downward.
+//!
 //! [`fly_csv`] streams: a reader thread parses chunks of records, the rayon pool flies
 //! each chunk in parallel (every worker formats its own rows), and a writer thread writes
 //! the chunks in their input order, so memory stays flat whatever the number of rows.
@@ -25,6 +33,7 @@
 //! assert!(text.contains("a,6,50,0.938013603819156"));
 //! ```
 
+use super::space::{Launch3, Space};
 use super::{Flight, FlightError, FlightModel, Launch};
 use crate::param::Param;
 use csv::ByteRecord;
@@ -45,6 +54,33 @@ pub const OUTPUT_COLUMNS: [&str; 6] = [
     "landing_speed_m_s",
     "landing_angle_deg",
 ];
+
+/// The optional input columns that make a row a throw in space.
+pub const SPACE_INPUT_COLUMNS: [&str; 2] = ["azimuth_deg", "catch_height_m"];
+
+/// The columns a table in space adds after [`OUTPUT_COLUMNS`], in order.
+pub const SPACE_COLUMNS: [&str; 9] = [
+    "launch_vx_m_s",
+    "launch_vy_m_s",
+    "launch_vz_m_s",
+    "landing_x_m",
+    "landing_y_m",
+    "landing_z_m",
+    "landing_vx_m_s",
+    "landing_vy_m_s",
+    "landing_vz_m_s",
+];
+
+/// Where the launch columns are in the header.
+#[derive(Clone, Copy, Debug)]
+struct Columns {
+    speed: usize,
+    angle: usize,
+    azimuth: Option<usize>,
+    catch_height: Option<usize>,
+    /// Whether rows are throws in space (a space column or a wind).
+    space: bool,
+}
 
 /// What went wrong reading, flying or writing a table.
 #[derive(Debug, Error)]
@@ -151,6 +187,28 @@ fn launch_of(
     Launch::from_degrees(speed, angle).map_err(|e| (speed_idx, e.to_string()))
 }
 
+/// The throw in space of one row: the launch and the catch height.
+fn throw_of(rec: &ByteRecord, c: &Columns) -> Result<(Launch3, f64), (usize, String)> {
+    let at = |idx: usize| move |m: String| (idx, m);
+    let value = |idx: usize, p: Param, name: &str| -> Result<f64, (usize, String)> {
+        let v = field(rec, idx, p, name).map_err(at(idx))?;
+        p.check(v).map_err(|e| (idx, e.message_for(name)))
+    };
+    let speed = value(c.speed, Param::LaunchSpeed, INPUT_COLUMNS[0])?;
+    let angle = value(c.angle, Param::Elevation, INPUT_COLUMNS[1])?;
+    let azimuth = match c.azimuth {
+        Some(i) => value(i, Param::Azimuth, SPACE_INPUT_COLUMNS[0])?,
+        None => 0.0,
+    };
+    let height = match c.catch_height {
+        Some(i) => value(i, Param::CatchHeight, SPACE_INPUT_COLUMNS[1])?,
+        None => 0.0,
+    };
+    let launch =
+        Launch3::from_degrees(speed, angle, azimuth).map_err(|e| (c.speed, e.to_string()))?;
+    Ok((launch, height))
+}
+
 fn row_error(rec: &ByteRecord, column: Option<usize>, message: String) -> TableError {
     TableError::Row {
         line: line_of(rec),
@@ -232,16 +290,67 @@ fn unterminated((line, column): (u64, u64)) -> TableError {
     TableError::UnterminatedQuote { line, column }
 }
 
-/// Flies one chunk of rows into CSV bytes.
-fn fly_chunk<M: FlightModel + ?Sized>(
-    model: &M,
+/// Flies one chunk of rows in space into CSV bytes.
+fn fly_space_chunk<M: FlightModel>(
+    space: &Space<M>,
     rows: &[ByteRecord],
-    speed_idx: usize,
-    angle_idx: usize,
+    c: &Columns,
 ) -> Result<Vec<u8>, TableError> {
+    let throws = rows
+        .iter()
+        .map(|r| throw_of(r, c).map_err(|(col, m)| row_error(r, Some(col), m)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut flights = vec![Err(FlightError::NoLanding { searched_s: 0.0 }); throws.len()];
+    space.flights(&throws, &mut flights);
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::with_capacity(rows.len() * 320));
+    let mut num = ryu::Buffer::new();
+    let mut out = ByteRecord::new();
+    for ((rec, f), (launch, _)) in rows.iter().zip(flights).zip(&throws) {
+        let f = f.map_err(|e| row_error(rec, None, e.to_string()))?;
+        out.clear();
+        for field in rec.iter() {
+            out.push_field(field);
+        }
+        let v0 = launch.velocity_m_s();
+        let values = [
+            Some(f.flight_time_s),
+            f.apex_time_s,
+            f.apex_height_m,
+            Some(f.range_m()),
+            Some(f.landing_speed_m_s()),
+            Some(f.landing_angle_deg()),
+        ]
+        .into_iter()
+        .chain(v0.map(Some))
+        .chain(f.landing_position_m.map(Some))
+        .chain(f.landing_velocity_m_s.map(Some));
+        for v in values {
+            match v {
+                Some(v) => out.push_field(num.format(v).as_bytes()),
+                None => out.push_field(b""),
+            }
+        }
+        w.write_byte_record(&out).map_err(std::io::Error::other)?;
+    }
+    w.into_inner()
+        .map_err(|e| TableError::Write(std::io::Error::other(e.to_string())))
+}
+
+/// Flies one chunk of rows into CSV bytes.
+fn fly_chunk<M: FlightModel>(
+    space: &Space<M>,
+    rows: &[ByteRecord],
+    c: &Columns,
+) -> Result<Vec<u8>, TableError> {
+    if c.space {
+        return fly_space_chunk(space, rows, c);
+    }
+    let model = space.model();
     let launches = rows
         .iter()
-        .map(|r| launch_of(r, speed_idx, angle_idx).map_err(|(c, m)| row_error(r, Some(c), m)))
+        .map(|r| launch_of(r, c.speed, c.angle).map_err(|(c, m)| row_error(r, Some(c), m)))
         .collect::<Result<Vec<_>, _>>()?;
     let mut flights: Vec<Result<Flight, FlightError>> =
         vec![Err(FlightError::NoLanding { searched_s: 0.0 }); launches.len()];
@@ -287,7 +396,7 @@ fn csv_error(e: csv::Error) -> TableError {
 
 /// The header's column `name`, refusing it twice (and an output column that the
 /// table would write a second time).
-fn check_header(headers: &ByteRecord) -> Result<(usize, usize), TableError> {
+fn check_header(headers: &ByteRecord) -> Result<Columns, TableError> {
     let positions = |name: &str| -> Vec<usize> {
         headers
             .iter()
@@ -296,10 +405,15 @@ fn check_header(headers: &ByteRecord) -> Result<(usize, usize), TableError> {
             .map(|(i, _)| i + 1)
             .collect()
     };
-    for name in INPUT_COLUMNS.iter().chain(&OUTPUT_COLUMNS) {
+    for name in INPUT_COLUMNS
+        .iter()
+        .chain(&SPACE_INPUT_COLUMNS)
+        .chain(&OUTPUT_COLUMNS)
+        .chain(&SPACE_COLUMNS)
+    {
         let at = positions(name);
         if at.len() > 1 {
-            let why = if INPUT_COLUMNS.contains(name) {
+            let why = if INPUT_COLUMNS.contains(name) || SPACE_INPUT_COLUMNS.contains(name) {
                 "which one holds the launch?"
             } else {
                 "the table adds that column itself"
@@ -311,13 +425,15 @@ fn check_header(headers: &ByteRecord) -> Result<(usize, usize), TableError> {
                 why,
             });
         }
-        if at.len() == 1 && OUTPUT_COLUMNS.contains(name) {
+        let added = OUTPUT_COLUMNS
+            .iter()
+            .chain(&SPACE_COLUMNS)
+            .position(|c| c == name);
+        if let (1, Some(k)) = (at.len(), added) {
             return Err(TableError::DuplicateColumn {
                 name: name.to_string(),
                 first: at[0],
-                second: headers.len()
-                    + 1
-                    + OUTPUT_COLUMNS.iter().position(|c| c == name).unwrap_or(0),
+                second: headers.len() + 1 + k,
                 why: "the table adds that column itself",
             });
         }
@@ -341,17 +457,37 @@ fn check_header(headers: &ByteRecord) -> Result<(usize, usize), TableError> {
                 },
             })
     };
-    Ok((find(INPUT_COLUMNS[0])?, find(INPUT_COLUMNS[1])?))
+    let optional = |name: &str| positions(name).first().map(|i| i - 1);
+    let azimuth = optional(SPACE_INPUT_COLUMNS[0]);
+    let catch_height = optional(SPACE_INPUT_COLUMNS[1]);
+    Ok(Columns {
+        speed: find(INPUT_COLUMNS[0])?,
+        angle: find(INPUT_COLUMNS[1])?,
+        azimuth,
+        catch_height,
+        space: azimuth.is_some() || catch_height.is_some(),
+    })
 }
 
 /// Reads the launches of `input`, flies each under `model` and writes the table to
 /// `output`, in chunks of `chunk_rows` (≥ 1) rows; returns the rows written. On an error
 /// the output holds a prefix of the table (write to a temporary file and keep it only
-/// on success).
-pub fn fly_csv<M: FlightModel + ?Sized, R: Read + Send, W: Write + Send + ?Sized>(
+/// on success). The space columns are read where present ([`fly_space_csv`], still air).
+pub fn fly_csv<M: FlightModel + Clone, R: Read + Send, W: Write + Send + ?Sized>(
     input: R,
     output: &mut W,
     model: &M,
+    chunk_rows: usize,
+) -> Result<u64, TableError> {
+    fly_space_csv(input, output, &Space::new(model.clone()), chunk_rows)
+}
+
+/// [`fly_csv`] in a [`Space`]: with a wind, every row is a throw in space (see the
+/// module docs).
+pub fn fly_space_csv<M: FlightModel, R: Read + Send, W: Write + Send + ?Sized>(
+    input: R,
+    output: &mut W,
+    space: &Space<M>,
     chunk_rows: usize,
 ) -> Result<u64, TableError> {
     let chunk_rows = chunk_rows.max(1);
@@ -371,7 +507,8 @@ pub fn fly_csv<M: FlightModel + ?Sized, R: Read + Send, W: Write + Send + ?Sized
             return Err(unterminated(at));
         }
     }
-    let (speed_idx, angle_idx) = check_header(&headers)?;
+    let mut columns = check_header(&headers)?;
+    columns.space |= space.wind_m_s() != [0.0; 3];
     let width = headers.len();
     {
         let mut w = csv::WriterBuilder::new()
@@ -380,6 +517,11 @@ pub fn fly_csv<M: FlightModel + ?Sized, R: Read + Send, W: Write + Send + ?Sized
         let mut h = headers.clone();
         for c in OUTPUT_COLUMNS {
             h.push_field(c.as_bytes());
+        }
+        if columns.space {
+            for c in SPACE_COLUMNS {
+                h.push_field(c.as_bytes());
+            }
         }
         w.write_byte_record(&h).map_err(std::io::Error::other)?;
         let bytes = w
@@ -452,7 +594,7 @@ pub fn fly_csv<M: FlightModel + ?Sized, R: Read + Send, W: Write + Send + ?Sized
             };
             let parts: Vec<Result<Vec<u8>, TableError>> = chunk
                 .par_chunks(1024)
-                .map(|sub| fly_chunk(model, sub, speed_idx, angle_idx))
+                .map(|sub| fly_chunk(space, sub, &columns))
                 .collect();
             let mut bufs = Vec::with_capacity(parts.len());
             for p in parts {
