@@ -4,6 +4,7 @@
 //! here; all physics lives in the `cascade` crate. Every failure prints one message on
 //! stderr and exits with code 2 (clap's own usage errors also exit 2).
 
+mod aim;
 mod design;
 mod flags;
 mod flights;
@@ -39,6 +40,8 @@ enum Command {
     Throw(throw::ThrowArgs),
     /// Fly every throw of a CSV file (columns speed_m_s, angle_deg) and write the results.
     Flights(flights::FlightsArgs),
+    /// Aim a throw: the launch from one point to another in a given time (or at a given speed).
+    Aim(aim::AimArgs),
     /// Positions of every ball of an n-ball cascade over time.
     Schedule(schedule::ScheduleArgs),
     /// Synchronization, the paper's stability conditions and tolerance bounds.
@@ -83,6 +86,7 @@ fn run(cli: Cli) -> Result<u8, UserError> {
         Command::Pattern(a) => siteswap::run_pattern(a),
         Command::Throw(a) => throw::run(a),
         Command::Flights(a) => flights::run(a),
+        Command::Aim(a) => aim::run(a),
         Command::Schedule(a) => schedule::run(a),
         Command::Stability(a) => stability::run(a),
         Command::Design(a) => design::run(a),

@@ -95,6 +95,21 @@ impl<M: FlightModel> Space<M> {
         })
     }
 
+    /// The (up to two) launches of `speed_m_s` that reach `to_m` from `from_m` (stub:
+    /// being written).
+    pub fn aim_at_speed(
+        &self,
+        from_m: Vec3,
+        to_m: Vec3,
+        speed_m_s: f64,
+    ) -> Result<Vec<AimAtSpeed>, FlightError> {
+        let _ = (from_m, to_m, speed_m_s);
+        Err(FlightError::Unsupported {
+            model: self.model().name(),
+            what: "aiming at a speed (not yet)",
+        })
+    }
+
     /// The distance from `to_m` of the ball launched from `from_m` at time T.
     pub fn miss(
         &self,
