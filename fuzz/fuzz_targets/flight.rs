@@ -4,13 +4,15 @@
 //! Morrison's C_d(Re)) and the inverse problems (speed for a flight time, launch for a
 //! time and a catch distance) either refuse the input with a typed error or give finite,
 //! physically sane results, and a designed launch re-flies to its target. The properties
+//! In space, the flight to a catch height at any elevation, azimuth and wind is refused or
+//! consistent with the model's state and with the aim back to its catch point. The properties
 //! are the proptest ones (`crates/cascade/tests/common/flight_props.rs`).
 use arbitrary::Arbitrary;
 use libfuzzer_sys::fuzz_target;
 
 #[path = "../../crates/cascade/tests/common/flight_props.rs"]
 mod flight_props;
-use flight_props::{check_case, log_in, Case};
+use flight_props::{check_case, check_space_case, log_in, Case, SpaceCase};
 
 /// A number: as given (any f64), or a fraction mapped log-uniformly into [lo, hi] so that
 /// most inputs reach the numerics inside the ranges.
@@ -40,6 +42,8 @@ struct Input {
     flight_time: Num,
     distance: Num,
     design: bool,
+    /// In space (issue 12): elevation, azimuth, catch height, wind.
+    space: Option<(f64, f64, f64, [f64; 3])>,
 }
 
 fuzz_target!(|i: Input| {
@@ -61,5 +65,17 @@ fuzz_target!(|i: Input| {
     };
     if let Err(e) = check_case(&c, i.design) {
         panic!("{e}");
+    }
+    if let Some((elevation_deg, azimuth_deg, catch_height_m, wind_m_s)) = i.space {
+        let s = SpaceCase {
+            case: c,
+            elevation_deg,
+            azimuth_deg,
+            catch_height_m,
+            wind_m_s,
+        };
+        if let Err(e) = check_space_case(&s) {
+            panic!("{e}");
+        }
     }
 });

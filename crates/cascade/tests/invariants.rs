@@ -12,7 +12,7 @@ use proptest::prelude::*;
 mod csv_props;
 #[path = "common/flight_props.rs"]
 mod flight_props;
-use flight_props::{check_case, log_in, Case};
+use flight_props::{check_case, check_space_case, log_in, Case, SpaceCase};
 
 /// A case inside the ranges (log-uniform over each, so the corners are reached), or,
 /// with `raw`, any f64 at all for one of its numbers.
@@ -86,6 +86,32 @@ proptest! {
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(1000))]
+
+    /// Issue 12: any flight in space (elevation of any sign, azimuth, catch height, wind)
+    /// is refused with a typed error or finite and consistent (`check_space_case`).
+    #[test]
+    fn every_flight_in_space_is_refused_or_consistent(
+        c in case_strategy(),
+        el in -95.0f64..95.0,
+        az in -400.0f64..400.0,
+        h_frac in -3.0f64..1.2,
+        wind in proptest::array::uniform3(-5.0f64..5.0),
+        calm in proptest::bool::ANY,
+    ) {
+        // the catch height as a fraction of the ideal apex (so most cases are reachable)
+        let vy = c.speed * el.to_radians().sin();
+        let apex = (vy.max(0.0).powi(2) / (2.0 * c.gravity)).max(c.speed * c.speed / c.gravity * 0.1);
+        let s = SpaceCase {
+            case: c,
+            elevation_deg: el,
+            azimuth_deg: az,
+            catch_height_m: h_frac * apex,
+            wind_m_s: if calm { [0.0; 3] } else { wind },
+        };
+        if let Err(e) = check_space_case(&s) {
+            prop_assert!(false, "{}", e);
+        }
+    }
 
     /// The inverse problems: a designed launch re-flies to its flight time (and catch
     /// distance) within 1e-9, or the design is refused with a typed error.

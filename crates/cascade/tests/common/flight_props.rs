@@ -182,3 +182,101 @@ pub fn check_case(c: &Case, design: bool) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// One case in space: a [`Case`]'s model and speed, with an elevation of any sign, an
+/// azimuth, a catch height and a wind.
+#[derive(Clone, Copy, Debug)]
+pub struct SpaceCase {
+    pub case: Case,
+    pub elevation_deg: f64,
+    pub azimuth_deg: f64,
+    pub catch_height_m: f64,
+    pub wind_m_s: [f64; 3],
+}
+
+/// A flight in space is refused with a typed error, or is finite and consistent: the
+/// catch at exactly the catch height, a positive flight time, the apex present exactly
+/// when the throw starts upward (and not below the catch), the catch descending, and,
+/// in still air, no faster than without air (energy: v² ≤ u0² - 2 g h_c). The state
+/// the model gives at the flight time (an independent path for the hodograph: the
+/// integrator) is at the catch to 1e-6 of the flight's size. An aim back to that catch
+/// point in that time re-flies within 1e-6 of the size (or is refused with a typed error).
+pub fn check_space_case(s: &SpaceCase) -> Result<(), String> {
+    use cascade::flight::{Launch3, Space};
+    let Ok(m) = model(&s.case) else {
+        return Ok(());
+    };
+    let space = match Space::new(m).with_wind(s.wind_m_s) {
+        Ok(sp) => sp,
+        Err(FlightError::Param(_)) | Err(FlightError::WindWithoutAir { .. }) => return Ok(()),
+        Err(e) => return Err(format!("{s:?}: wind refused with {e:?}")),
+    };
+    let launch = match Launch3::from_degrees(s.case.speed, s.elevation_deg, s.azimuth_deg) {
+        Ok(l) => l,
+        Err(FlightError::Param(_)) => return Ok(()),
+        Err(e) => return Err(format!("{s:?}: launch refused with {e:?}")),
+    };
+    let f = match space.flight(&launch, s.catch_height_m) {
+        Ok(f) => f,
+        Err(FlightError::Param(p))
+            if p.parameter != cascade::param::Param::CatchHeight
+                && p.parameter != cascade::param::Param::LaunchSpeed =>
+        {
+            return Err(format!("{s:?}: flight says {p}"))
+        }
+        Err(_) => return Ok(()),
+    };
+    let v0 = launch.velocity_m_s();
+    let w = space.wind_m_s();
+    let finite = [f.flight_time_s]
+        .into_iter()
+        .chain(f.apex_time_s)
+        .chain(f.apex_height_m)
+        .chain(f.landing_position_m)
+        .chain(f.landing_velocity_m_s)
+        .all(|v| v.is_finite());
+    let g = s.case.gravity;
+    let h = s.catch_height_m;
+    let upward = v0[1] > 0.0;
+    let mut ok = finite
+        && f.flight_time_s > 0.0
+        && f.landing_position_m[1] == h
+        && f.apex_time_s.is_some() == upward
+        && f.apex_height_m.is_some() == upward
+        && f.apex_height_m.is_none_or(|a| a >= h - 1e-9 * h.abs())
+        && f.landing_velocity_m_s[1] <= 0.0;
+    if w == [0.0; 3] {
+        let u2 = s.case.speed * s.case.speed - 2.0 * g * h;
+        let l2: f64 = f.landing_velocity_m_s.iter().map(|v| v * v).sum();
+        ok &= l2 <= u2 * (1.0 + 1e-9) + 1e-300;
+    }
+    if !ok {
+        return Err(format!("{s:?}: insane flight {f:?}"));
+    }
+    let size = f
+        .landing_position_m
+        .iter()
+        .map(|c| c.abs())
+        .fold(f.apex_height_m.unwrap_or(0.0), f64::max)
+        .max(f.range_m())
+        .max(1e-300);
+    // the hodograph's state is the integrator's; beyond its domain both are the integrator
+    if let Ok(st) = space.state(&launch, f.flight_time_s) {
+        let p = st.position_m;
+        let d = (0..3)
+            .map(|i| (p[i] - f.landing_position_m[i]).abs())
+            .fold(0.0, f64::max);
+        if st.position_m.iter().all(|c| c.is_finite()) && d > 1e-6 * size {
+            return Err(format!(
+                "{s:?}: the state at the flight time {p:?} is not the catch {:?}",
+                f.landing_position_m
+            ));
+        }
+    }
+    if let Ok(a) = space.aim([0.0; 3], f.landing_position_m, f.flight_time_s) {
+        if !(a.miss_m <= 1e-6 * size) {
+            return Err(format!("{s:?}: aim misses by {} m (size {size})", a.miss_m));
+        }
+    }
+    Ok(())
+}
