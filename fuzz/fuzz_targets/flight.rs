@@ -3,7 +3,7 @@
 //! quadratic by the hodograph and by the integrator, a ball of constant C_d and one with
 //! Morrison's C_d(Re)) and the inverse problems (speed for a flight time, launch for a
 //! time and a catch distance) either refuse the input with a typed error or give finite,
-//! physically sane results, and a designed launch re-flies to its target. The properties
+//! physically sane results, and a designed launch re-flies to its target.
 //! In space, the flight to a catch height at any elevation, azimuth and wind is refused or
 //! consistent with the model's state and with the aim back to its catch point. The properties
 //! are the proptest ones (`crates/cascade/tests/common/flight_props.rs`).
