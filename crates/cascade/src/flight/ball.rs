@@ -18,10 +18,11 @@
 //! Press 2013, and "Data correlation for drag coefficient for sphere" (Michigan Tech,
 //! 2016). Juggling balls fly at Re ≈ 1e4-5e4, on the subcritical plateau C_d ≈ 0.4-0.5.
 
-use super::quadratic::{integrate_flight, integrate_state};
+use super::quadratic::{as_flight, integrate_flight_to, integrate_state, DragBounds};
+use super::space::sane_flight_to;
 use super::{
-    check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Launch, QuadraticDrag,
-    QuadraticMethod, State,
+    check_gravity, check_tau, sane_flight, Catch, Flight, FlightError, FlightModel, Launch,
+    PlanarFlight, QuadraticDrag, QuadraticMethod, State,
 };
 use crate::integrate::{OdeSystem, Settings};
 use crate::param::Param;
@@ -50,6 +51,11 @@ impl DragCoefficient {
 pub fn morrison_2013(re: f64) -> f64 {
     24.0 / re + morrison_beyond_stokes(re)
 }
+
+/// An upper bound of [`morrison_beyond_stokes`] over every Re ≥ 0: the sum of its three
+/// terms' maxima, 2.6·y/(1 + y^1.52) = 1.36764 at y = Re/5 = (1/0.52)^(1/1.52),
+/// 0.411 x^0.06/(1 + x⁸) = 0.39324 at x⁸ = 0.06/7.94, and 0.25 (its limit), rounded up.
+const MORRISON_BEYOND_STOKES_MAX: f64 = 2.011;
 
 /// Morrison's C_d(Re) without its Stokes term 24/Re: finite for every Re ≥ 0 (the
 /// third term is written as x^0.06/(1 + x^8), x = Re/2.63e5, which is x^-7.94/(1 + x^-8)
@@ -171,6 +177,25 @@ impl Ball {
         }
     }
 
+    /// Bounds on [`Ball::drag_per_s`] over every speed, for the integrator's search
+    /// time: with a constant C_d exactly quadratic; with Morrison's law the Stokes part
+    /// exactly (linear) and the rest between 0 and [`MORRISON_BEYOND_STOKES_MAX`].
+    fn drag_bounds(&self, air: &Air) -> DragBounds {
+        let k = air.density_kg_m3 * self.area_m2() / (2.0 * self.mass_kg);
+        match self.drag {
+            DragCoefficient::Constant(cd) => DragBounds::quadratic(k * cd),
+            DragCoefficient::Morrison2013 => {
+                let stokes = k * 12.0 * air.viscosity_pa_s / (air.density_kg_m3 * self.radius_m);
+                DragBounds {
+                    lin_hi: stokes,
+                    quad_hi: k * MORRISON_BEYOND_STOKES_MAX,
+                    lin_lo: stokes,
+                    quad_lo: 0.0,
+                }
+            }
+        }
+    }
+
     /// Quadratic drag rate b = ρ C_d A / (2m) at speed v (m/s), 1/m.
     pub fn drag_rate_per_m(&self, air: &Air, speed_m_s: f64) -> f64 {
         let cd = self.drag.at(self.reynolds(air, speed_m_s));
@@ -271,6 +296,25 @@ impl BallDrag {
             air: self.air,
         }
     }
+
+    /// The flight to `catch` by the integrator with C_d(Re), in units for the drag rate
+    /// `b_per_m` at launch.
+    fn integrated_to(
+        &self,
+        launch: &Launch,
+        catch: Catch,
+        b_per_m: f64,
+    ) -> Result<PlanarFlight, FlightError> {
+        integrate_flight_to(
+            &self.rhs(),
+            launch,
+            catch,
+            self.gravity_m_s2,
+            b_per_m,
+            self.ball.drag_bounds(&self.air),
+            self.settings,
+        )
+    }
 }
 
 impl FlightModel for BallDrag {
@@ -313,8 +357,38 @@ impl FlightModel for BallDrag {
             Some(q) => q.flight(launch),
             None => {
                 let b = self.drag_rate_per_m(launch.speed_m_s());
-                let f = integrate_flight(&self.rhs(), launch, self.gravity_m_s2, b, self.settings)?;
+                let f = as_flight(self.integrated_to(launch, Catch::at(0.0), b))?;
                 sane_flight(self, Some((Param::QuadraticDrag, b)), launch, f)
+            }
+        }
+    }
+
+    /// With a constant C_d, as [`QuadraticDrag::flight_to`]; with C_d(Re), by the
+    /// integrator on the air-frame state (the drag from the air-relative speed) with the
+    /// ground height's rate Y' = u_y + updraft.
+    fn flight_to(&self, launch: &Launch, catch: Catch) -> Result<PlanarFlight, FlightError> {
+        match self.as_quadratic() {
+            Some(q) => q.flight_to(launch, catch),
+            None => {
+                let b = self.drag_rate_per_m(launch.speed_m_s());
+                let f = self.integrated_to(launch, catch, b)?;
+                sane_flight_to(self, Some((Param::QuadraticDrag, b)), launch, catch, f)
+            }
+        }
+    }
+
+    fn flights_to(
+        &self,
+        launches: &[Launch],
+        catches: &[Catch],
+        out: &mut [Result<PlanarFlight, FlightError>],
+    ) {
+        match self.as_quadratic() {
+            Some(q) => q.flights_to(launches, catches, out),
+            None => {
+                for ((l, c), o) in launches.iter().zip(catches).zip(out.iter_mut()) {
+                    *o = self.flight_to(l, *c);
+                }
             }
         }
     }
@@ -333,6 +407,20 @@ mod tests {
         assert!((b - 7.8240e-3).abs() < 1e-6);
         let b = Ball::STAGE_BALL.drag_rate_per_m(&Air::AT_20C, 5.0);
         assert!((b - 1.1005e-2).abs() < 1e-6);
+    }
+
+    /// The bound on Morrison's non-Stokes part holds over Re from 1e-6 to 1e9 (a fine
+    /// logarithmic grid through both humps; python3 finds the grid's maximum 1.5874 at
+    /// Re = 7.83, below the bound, which adds the three terms' maxima).
+    #[test]
+    fn morrison_beyond_stokes_bound() {
+        let mut max = 0.0f64;
+        for i in 0..=150_000 {
+            let re = 10f64.powf(-6.0 + 15.0 * i as f64 / 150_000.0);
+            max = max.max(morrison_beyond_stokes(re));
+        }
+        assert!(max <= MORRISON_BEYOND_STOKES_MAX, "{max}");
+        assert!((max - 1.5874).abs() < 1e-4, "{max}");
     }
 
     /// Morrison's correlation: Stokes limit 24/Re, and the values the paper's plot shows

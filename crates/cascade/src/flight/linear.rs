@@ -21,16 +21,37 @@
 //! t_apex = (v0y/g) ln(1 + ε)/ε,  H = (v0y²/g)(ε - ln(1 + ε))/ε².
 //! ```
 //!
-//! As λ → 0, ω/ε → 1 and every quantity tends to the ideal one. Valid where drag is
+//! As λ → 0, ω/ε → 1 and every quantity tends to the ideal one.
+//!
+//! To a catch height h with an updraft w ([`FlightModel::flight_to`]): the ground height
+//! Y = r_y + w t obeys the same law with the ground vertical launch velocity V0 = v0y + w
+//! and the effective gravity g' = g - λw (the terminal fall speed g/λ less the updraft):
+//!
+//! ```text
+//! Y(t) = t (V0 φ₁(λt) - g' t φ₂(λt)),   Y'(t) = V0 e^{-λt} - g' t φ₁(λt),
+//! φ₁(s) = (1 - e^{-s})/s,  φ₂(s) = (e^{-s} - 1 + s)/s²
+//! ```
+//!
+//! (both evaluated without cancellation, so λ → 0 keeps full precision). At release
+//! height (h = 0) the Lambert-W form above holds with (V0, g') for (v0y, g). Otherwise
+//! the flight time is the root of Y(t) = h on the descending branch, by Newton from the
+//! ideal root with (V0, g'): Y'' = -(g + λv0y)e^{-λt} has one sign, so the iteration
+//! converges monotonically (after at most one overshoot) inside a bracket it keeps.
+//! The apex (V0 > 0 only) is at t = (V0/g') ln(1 + ε)/ε, ε = λV0/g'. An updraft at least
+//! the terminal speed (g' ≤ 0) keeps a rising ball up for ever: no catch.
+//!
+//! Valid where drag is
 //! proportional to speed (creeping flow, Re ≲ 1); for a real ball in air it is the
 //! paper's "first-order representation", kept as a reference model.
 
 use super::series::{
-    e_offset, expm1_minus_x, lambert_w0_from_branch, log_ratios, omega_over_eps_small,
+    e_offset, exp_ratios, expm1_minus_x, lambert_w0_from_branch, log_ratios, omega_over_eps_small,
     OMEGA_SERIES_MAX,
 };
+use super::space::sane_flight_to;
 use super::{
-    check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Launch, State,
+    check_gravity, check_tau, sane_flight, Catch, Flight, FlightError, FlightModel, Launch,
+    PlanarFlight, State,
 };
 use crate::param::Param;
 
@@ -55,9 +76,10 @@ impl LinearDrag {
         self.rate_per_s
     }
 
-    /// ε = λ v0y / g and ω/ε (→ 1 as ε → 0), the two numbers every closed form uses.
-    fn eps_and_ratio(&self, launch: &Launch) -> (f64, f64, f64) {
-        let eps = self.rate_per_s * launch.vy_m_s() / self.gravity_m_s2;
+    /// ε = λ v0y / g, ω and ω/ε (→ 1 as ε → 0), the numbers every closed form uses, for
+    /// a vertical launch velocity `vy` > 0 under gravity `g` > 0.
+    fn eps_and_ratio(&self, vy: f64, g: f64) -> (f64, f64, f64) {
+        let eps = self.rate_per_s * vy / g;
         if eps < OMEGA_SERIES_MAX {
             // ω/ε = 1 - 2ε/3 + …: a fixed polynomial, exact to an ulp here.
             let ratio = omega_over_eps_small(eps);
@@ -65,6 +87,49 @@ impl LinearDrag {
         }
         let omega = lambert_w0_from_branch(e_offset(-eps));
         (eps, omega, omega / eps)
+    }
+
+    /// The ground height Y(t) and vertical velocity Y'(t) of a ball launched upward at
+    /// `v0` (ground frame) under the effective gravity `ge` (see the module docs).
+    #[inline]
+    fn height_rate(&self, v0: f64, ge: f64, t: f64) -> (f64, f64) {
+        let s = self.rate_per_s * t;
+        let (p1, p2) = exp_ratios(s);
+        (t * (v0 * p1 - ge * t * p2), v0 * (-s).exp() - ge * t * p1)
+    }
+
+    /// The descending root of Y(t) = h (see the module docs): Newton from `t0`, kept
+    /// inside the bracket (lo, hi) where Y - h > 0 at lo and < 0 at hi (`hi` may be
+    /// infinite), bisecting where a step would leave it, until the step is an ulp or two.
+    fn catch_time(&self, v0: f64, ge: f64, h: f64, t0: f64, lo: f64, hi: f64) -> f64 {
+        let (mut lo, mut hi, mut t) = (lo, hi, t0);
+        for _ in 0..200 {
+            let (y, rate) = self.height_rate(v0, ge, t);
+            let f = y - h;
+            if f == 0.0 {
+                return t;
+            }
+            if f > 0.0 {
+                lo = lo.max(t);
+            } else {
+                hi = hi.min(t);
+            }
+            let mut next = t - f / rate;
+            if !(next > lo && next < hi) {
+                // outside the bracket (or not finite): bisect, or double toward an
+                // unknown upper end
+                next = if hi.is_finite() {
+                    0.5 * (lo + hi)
+                } else {
+                    2.0 * lo.max(t)
+                };
+            }
+            if (next - t).abs() <= 2.0 * f64::EPSILON * t || next == lo || next == hi {
+                return next;
+            }
+            t = next;
+        }
+        t
     }
 }
 
@@ -107,7 +172,7 @@ impl FlightModel for LinearDrag {
 
     fn flight(&self, launch: &Launch) -> Result<Flight, FlightError> {
         let (vx0, vy0, g) = (launch.vx_m_s(), launch.vy_m_s(), self.gravity_m_s2);
-        let (eps, omega, ratio) = self.eps_and_ratio(launch);
+        let (eps, omega, ratio) = self.eps_and_ratio(vy0, g);
         let t_up = vy0 / g;
         let flight_time_s = t_up * (1.0 + ratio);
         let vx_land = vx0 * (1.0 - omega) / (1.0 + eps);
@@ -128,6 +193,103 @@ impl FlightModel for LinearDrag {
                 landing_angle_rad: vy_land.atan2(vx_land),
             },
         )
+    }
+
+    /// See the module docs: the Lambert-W closed form at release height (bit-identical
+    /// to [`FlightModel::flight`] without updraft), else Newton on the closed-form height.
+    fn flight_to(&self, launch: &Launch, catch: Catch) -> Result<PlanarFlight, FlightError> {
+        let (vx0, vy0, g, lam) = (
+            launch.vx_m_s(),
+            launch.vy_m_s(),
+            self.gravity_m_s2,
+            self.rate_per_s,
+        );
+        let (h, w) = (catch.height_m, catch.updraft_m_s);
+        // the ground frame: launch V0, effective gravity g' = g - λw
+        let (v0, ge) = (vy0 + w, g - lam * w);
+        let no_catch = FlightError::NoCatch {
+            catch_height_m: h,
+            searched_s: f64::INFINITY,
+        };
+        let unreachable = |apex: Option<f64>| FlightError::CatchUnreachable {
+            catch_height_m: h,
+            apex_height_m: apex,
+            elevation_deg: launch.angle_deg(),
+        };
+        let drag = Some((Param::LinearDrag, lam));
+        let (t, apex) = if v0 > 0.0 {
+            if ge <= 0.0 {
+                // the updraft is at least the terminal speed: it rises for ever
+                return Err(no_catch);
+            }
+            let (eps, omega, ratio) = self.eps_and_ratio(v0, ge);
+            let t_up = v0 / ge;
+            let (h_ratio, t_ratio) = log_ratios(eps);
+            let (t_apex, apex_h) = (t_up * t_ratio, v0 * t_up * h_ratio);
+            if h >= apex_h {
+                return Err(unreachable(Some(apex_h)));
+            }
+            if h == 0.0 {
+                // the Lambert-W closed form of `flight`, in the ground frame
+                let t = t_up * (1.0 + ratio);
+                let f = PlanarFlight {
+                    flight_time_s: t,
+                    apex_time_s: Some(t_apex),
+                    apex_height_m: Some(apex_h),
+                    distance_m: vx0 * t / (1.0 + eps),
+                    landing_vx_m_s: vx0 * (1.0 - omega) / (1.0 + eps),
+                    landing_vy_m_s: -(v0 * ratio) - w,
+                };
+                return sane_flight_to(self, drag, launch, catch, f);
+            }
+            // concave: Newton from the ideal root (past the apex) converges from above
+            // after at most one step
+            let disc = v0 * v0 - 2.0 * ge * h;
+            let t_id = (v0 + disc.max(0.0).sqrt()) / ge;
+            (
+                self.catch_time(v0, ge, h, t_id.max(t_apex), t_apex, f64::INFINITY),
+                Some((t_apex, apex_h)),
+            )
+        } else {
+            if h >= 0.0 {
+                return Err(unreachable(None));
+            }
+            if ge > 0.0 {
+                // descending for ever: the ideal root (with g') starts Newton
+                let root = (v0 * v0 - 2.0 * ge * h).sqrt();
+                let t_id = 2.0 * h / (v0 - root);
+                (self.catch_time(v0, ge, h, t_id, 0.0, f64::INFINITY), None)
+            } else if v0 < 0.0 {
+                // an updraft at least the terminal speed stops the descent where
+                // (g + λv0y) e^{-s} = g': below its lowest point there is no catch
+                let kappa = g + lam * vy0;
+                let (t_min, y_min) = if ge == 0.0 {
+                    (f64::INFINITY, v0 / lam)
+                } else {
+                    let t_min = (kappa / ge).ln() / lam;
+                    (t_min, self.height_rate(v0, ge, t_min).0)
+                };
+                if h <= y_min {
+                    return Err(no_catch);
+                }
+                (self.catch_time(v0, ge, h, 0.0, 0.0, t_min), None)
+            } else {
+                return Err(no_catch);
+            }
+        };
+        let s = lam * t;
+        let (p1, _) = exp_ratios(s);
+        let e = (-s).exp();
+        let f = PlanarFlight {
+            flight_time_s: t,
+            apex_time_s: apex.map(|a| a.0),
+            apex_height_m: apex.map(|a| a.1),
+            distance_m: vx0 * t * p1,
+            landing_vx_m_s: vx0 * e,
+            // air-relative: v0y e^{-s} - g t φ₁(s)
+            landing_vy_m_s: vy0 * e - g * t * p1,
+        };
+        sane_flight_to(self, drag, launch, catch, f)
     }
 
     /// From (1 + ε)(1 - e^{-s}) = s with s = λT: v0y = g(c - 1)/λ with

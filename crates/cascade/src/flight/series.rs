@@ -18,6 +18,41 @@ pub(crate) fn expm1_minus_x(x: f64) -> f64 {
     }
 }
 
+/// (1 - e^{-s})/s and (e^{-s} - 1 + s)/s² for every finite s (1 and 1/2 at s = 0),
+/// accurate to a few ulps: by their Taylor series Σ (-s)^k/(k+1)! and Σ (-s)^k/(k+2)!
+/// for |s| < 1 (a fixed Horner polynomial of degree 17: the next term is below 2^-53 of
+/// the first), from `exp_m1` beyond, where nothing cancels. They are the linear-drag
+/// flight's distance and height per unit time, x = v0x t φ₁(λt), y = v0y t φ₁ - g t² φ₂.
+#[inline]
+pub(crate) fn exp_ratios(s: f64) -> (f64, f64) {
+    if s.abs() < 1.0 {
+        const N: usize = 18;
+        // c1[k] = (-1)^k/(k+1)!, c2[k] = (-1)^k/(k+2)!
+        const C: ([f64; N], [f64; N]) = {
+            let (mut c1, mut c2) = ([0.0; N], [0.0; N]);
+            let mut f = 1.0; // (k+1)!
+            let mut k = 0;
+            while k < N {
+                f *= (k + 1) as f64;
+                let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+                c1[k] = sign / f;
+                c2[k] = sign / (f * (k + 2) as f64);
+                k += 1;
+            }
+            (c1, c2)
+        };
+        let (mut p1, mut p2) = (C.0[N - 1], C.1[N - 1]);
+        for k in (0..N - 1).rev() {
+            p1 = p1 * s + C.0[k];
+            p2 = p2 * s + C.1[k];
+        }
+        (p1, p2)
+    } else {
+        let m = (-s).exp_m1(); // e^{-s} - 1
+        (-m / s, (m + s) / (s * s))
+    }
+}
+
 /// E(x) = 1 + (x - 1) e^x, accurate to a few ulps for every finite x.
 ///
 /// E(x) = Σ_{k≥2} (k-1) x^k / k! = x e^x - (e^x - 1) = x·expm1(x) - expm1_minus_x(x).
@@ -251,6 +286,52 @@ mod tests {
         let q = 1e-20;
         let om = lambert_w0_from_branch(q);
         assert!((om / (2.0 * q).sqrt() - 1.0).abs() < 1e-9);
+    }
+
+    /// Against mpmath at 80 digits (23 printed; the cancellation at 1e-9 needs the
+    /// digits): `(1 - exp(-s))/s` and `(exp(-s) - 1 + s)/s**2` on
+    /// both sides of the switch at |s| = 1, and the limits at 0.
+    #[test]
+    #[allow(clippy::excessive_precision)] // the digits mpmath printed, kept verbatim
+    fn exp_ratios_against_mpmath() {
+        assert_eq!(exp_ratios(0.0), (1.0, 0.5));
+        let cases = [
+            (
+                1e-9,
+                0.999_999_999_500_000_000_166_67,
+                0.499_999_999_833_333_333_375,
+            ),
+            (
+                0.3,
+                0.863_939_264_394_273_779_777_09,
+                0.453_535_785_352_420_734_076_38,
+            ),
+            (
+                0.999,
+                0.632_384_880_266_603_682_472_73,
+                0.367_983_102_836_232_550_077_35,
+            ),
+            (
+                1.001,
+                0.631_856_397_993_313_136_818_44,
+                0.367_775_826_180_506_356_824_74,
+            ),
+            (
+                -0.5,
+                1.297_442_541_400_256_293_697_3,
+                0.594_885_082_800_512_587_394_6,
+            ),
+            (
+                40.0,
+                0.024_999_999_999_999_999_893_791,
+                0.024_375_000_000_000_000_002_655,
+            ),
+        ];
+        for (s, w1, w2) in cases {
+            let (p1, p2) = exp_ratios(s);
+            assert!((p1 / w1 - 1.0).abs() < 4e-16, "φ1({s}) = {p1} vs {w1}");
+            assert!((p2 / w2 - 1.0).abs() < 4e-16, "φ2({s}) = {p2} vs {w2}");
+        }
     }
 
     #[test]
