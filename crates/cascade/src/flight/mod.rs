@@ -82,12 +82,14 @@ pub enum FlightError {
         elevation_deg: f64,
     },
     /// The ball did not come down to its catch height within the time searched (an
-    /// updraft at least as fast as its fall, say).
-    #[error("the ball did not come down to the catch height {} m within {} s", crate::param::short_number(*catch_height_m), crate::param::short_number(*searched_s))]
+    /// updraft at least as fast as its fall, say); an infinite search time means it
+    /// provably never does.
+    #[error("{}", self.no_catch_message())]
     NoCatch {
         /// The catch height relative to the release, m.
         catch_height_m: f64,
-        /// How long was searched, s.
+        /// How long was searched, s (infinite: the ball provably never comes down to
+        /// the catch height).
         searched_s: f64,
     },
     /// Wind was given for a model without air ([`Ideal`]): it would change nothing.
@@ -148,6 +150,30 @@ impl FlightError {
                 n(*elevation_deg),
                 n(*catch_height_m)
             ),
+        }
+    }
+
+    fn no_catch_message(&self) -> String {
+        let FlightError::NoCatch {
+            catch_height_m,
+            searched_s,
+        } = self
+        else {
+            return String::new();
+        };
+        let n = crate::param::short_number;
+        if searched_s.is_infinite() {
+            format!(
+                "the ball never comes down to the catch height {} m: the updraft is at least \
+                 its terminal speed and holds it up",
+                n(*catch_height_m)
+            )
+        } else {
+            format!(
+                "the ball did not come down to the catch height {} m within {} s",
+                n(*catch_height_m),
+                n(*searched_s)
+            )
         }
     }
 

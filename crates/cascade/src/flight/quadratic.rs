@@ -946,6 +946,7 @@ impl FlightModel for QuadraticDrag {
             launch.vx_m_s(),
             launch.vy_m_s(),
         );
+        check_downward(launch, catch)?;
         let f = match self.route(launch, catch) {
             Route::Hodograph(h) => h.flight_to(g, b, vx, vy, catch.height_m)?,
             Route::Vertical => self.vertical_to(launch, catch.height_m)?,
@@ -969,7 +970,7 @@ impl FlightModel for QuadraticDrag {
         for i in 0..n {
             let (l, c) = (&launches[i], catches[i]);
             match self.route(l, c) {
-                Route::Hodograph(h) => {
+                Route::Hodograph(h) if check_downward(l, c).is_ok() => {
                     hodograph = Some(h);
                     idx.push(i);
                     comps.push((l.vx_m_s(), l.vy_m_s(), c.height_m));
