@@ -188,15 +188,65 @@ impl Sums {
     }
 }
 
-/// One launch under quadratic drag, prepared for quadrature in s.
+/// What the integrands of one launch need: w(s) = a + k (F(s_θ) - F(s)).
 #[derive(Clone, Copy, Debug)]
-struct Integrand {
+struct Consts {
     /// b/g, s²/m².
     k: f64,
     /// 1/u0x², s²/m².
     a: f64,
     /// F(s_θ).
     f_theta: f64,
+    /// s_θ = asinh(tan θ).
+    s_theta: f64,
+    /// tan θ = sinh s_θ.
+    tan_t: f64,
+    /// sec θ = cosh s_θ.
+    sec_t: f64,
+    /// Whether F(s_θ) - F(s) is taken in the form without cancellation near the launch
+    /// (see [`w_of`]): when k·abs(F(s_θ)) exceeds [`PRECISE_RATIO`]·a.
+    precise: bool,
+}
+
+/// The drag share k·abs(F(s_θ))/a above which F(s_θ) - F(s) is computed without its
+/// cancellation near the launch. Below it, the plain difference costs w at most
+/// PRECISE_RATIO·ε relative, and the cheaper form is kept.
+const PRECISE_RATIO: f64 = 0.125;
+
+/// |s_θ - s| below which the form without cancellation is used (with `precise`): the
+/// range of [`lanes::sinh_small_one`]. Beyond it F(s_θ) - F(s) ≥ about F(s_θ)/2, and
+/// the plain difference loses at most a factor 2.
+const NEAR_LAUNCH: f64 = 0.34;
+
+/// w(s) = a + k (F(s_θ) - F(s)) = 1/u², from sinh s, cosh s and d = s_θ - s.
+///
+/// With strong drag k·F(s_θ) ≫ a, and near the launch F(s_θ) - F(s) cancels: the plain
+/// difference then costs w a relative error ε k F(s_θ)/w, up to ε q² (q² = b u0²/g).
+/// There (`PRECISE` and the lane's `precise`, abs(d) < [`NEAR_LAUNCH`]) the difference is
+/// sinh(d)·cosh(s_θ + s) + d, every term without cancellation (cosh(s_θ + s) = sec θ
+/// cosh s + tan θ sinh s, s and s_θ of one sign or both small). `PRECISE = false`
+/// computes the plain difference only: the same bits for lanes without `precise`.
+#[inline(always)]
+fn w_of<const PRECISE: bool>(c: &Consts, s: f64, d: f64, sh: f64, ch: f64) -> f64 {
+    let direct = c.f_theta - (sh * ch + s);
+    let diff = if PRECISE {
+        let near = lanes::sinh_small_one(d) * (c.sec_t * ch + c.tan_t * sh) + d;
+        if c.precise && d.abs() < NEAR_LAUNCH {
+            near
+        } else {
+            direct
+        }
+    } else {
+        direct
+    };
+    c.a + c.k * diff
+}
+
+/// One launch under quadratic drag, prepared for quadrature in s.
+#[derive(Clone, Copy, Debug)]
+struct Integrand {
+    /// The integrands' constants.
+    c: Consts,
     /// s* (or a lower bound of it): the real zero of w beyond s_θ.
     s_star: f64,
     /// Re s of the zeros of w near Im s = ±π/2.
@@ -216,11 +266,31 @@ struct Point {
     inv_w: f64,
 }
 
-/// The three integrands (u cosh s, u² cosh s, u² sinh s cosh s) at one node s.
+/// The three integrands (u cosh s, u² cosh s, u² sinh s cosh s) at the node of abscissa
+/// x of a panel with midpoint `mid` and half-width `half`, `dmid` = s_θ - mid.
+///
+/// A lane with `precise` (and `PRECISE`) places the node by its distance from the launch,
+/// d = dmid - half·x, s = s_θ - d: under strong drag the integrands of x and y reach
+/// u0² cosh θ at the launch, and a node (or a panel's end) misplaced by an ulp of s_θ
+/// would move x by u0² cosh θ·ulp(s_θ)/g, relative q²·ε/(s* - s_θ). Otherwise
+/// s = mid + half·x.
 #[inline(always)]
-fn node_values(k: f64, a: f64, f_theta: f64, s: f64) -> (f64, f64, f64) {
+fn node_values<const PRECISE: bool>(
+    c: &Consts,
+    mid: f64,
+    half: f64,
+    x: f64,
+    dmid: f64,
+) -> (f64, f64, f64) {
+    let plain = mid + half * x;
+    let (s, d) = if PRECISE && c.precise {
+        let d = dmid - half * x;
+        (c.s_theta - d, d)
+    } else {
+        (plain, c.s_theta - plain)
+    };
     let (sh, ch) = lanes::sinh_cosh_one(s);
-    let w = a + k * (f_theta - (sh * ch + s));
+    let w = w_of::<PRECISE>(c, s, d, sh, ch);
     // u = 1/√w as (1/w)·√w: the division and the square root both start from w (in
     // parallel, not one after the other), and u cosh s = fx·√w costs no extra product.
     let inv_w = 1.0 / w;
@@ -230,13 +300,13 @@ fn node_values(k: f64, a: f64, f_theta: f64, s: f64) -> (f64, f64, f64) {
 
 /// The values at one s, with what the landing search needs.
 #[inline(always)]
-fn point_of(k: f64, a: f64, f_theta: f64, s: f64) -> Point {
+fn point_of(c: &Consts, s: f64) -> Point {
     let (sh, ch) = lanes::sinh_cosh_one(s);
-    let w = a + k * (f_theta - (sh * ch + s));
+    let w = w_of::<true>(c, s, c.s_theta - s, sh, ch);
     let inv_w = 1.0 / w;
     let fx = inv_w * ch;
     let fy = fx * sh;
-    let dfy = (ch * ch + sh * sh) * inv_w + 2.0 * k * sh * ch * ch * ch * inv_w * inv_w;
+    let dfy = (ch * ch + sh * sh) * inv_w + 2.0 * c.k * sh * ch * ch * ch * inv_w * inv_w;
     Point {
         ft: fx * w.sqrt(),
         fx,
@@ -250,8 +320,25 @@ fn point_of(k: f64, a: f64, f_theta: f64, s: f64) -> Point {
 
 impl Integrand {
     /// Σ weight·integrand over one panel, LANES nodes at a time (vectorized).
+    /// `dmid` = s_θ - mid, computed from the distances of the panel's ends to s_θ.
     #[inline(always)]
-    fn panel(&self, rule: &Rule, n: usize, mid: f64, half: f64) -> Sums {
+    fn panel(&self, rule: &Rule, n: usize, mid: f64, half: f64, dmid: f64) -> Sums {
+        if self.c.precise {
+            self.panel_with::<true>(rule, n, mid, half, dmid)
+        } else {
+            self.panel_with::<false>(rule, n, mid, half, dmid)
+        }
+    }
+
+    #[inline(always)]
+    fn panel_with<const PRECISE: bool>(
+        &self,
+        rule: &Rule,
+        n: usize,
+        mid: f64,
+        half: f64,
+        dmid: f64,
+    ) -> Sums {
         // Values first, in a plain loop the loop vectorizer widens to the full register
         // (four lanes with AVX2); then the weighted sums in LANES fixed partial sums
         // (a strict-IEEE reduction the compiler may not reorder itself).
@@ -260,8 +347,7 @@ impl Integrand {
         let mut vy = [0.0; MAX_NODES];
         let n = n.min(MAX_NODES);
         for i in 0..n {
-            (vt[i], vx[i], vy[i]) =
-                node_values(self.k, self.a, self.f_theta, mid + half * rule.x[i]);
+            (vt[i], vx[i], vy[i]) = node_values::<PRECISE>(&self.c, mid, half, rule.x[i], dmid);
         }
         let mut at: Lanes = [0.0; LANES];
         let mut ax: Lanes = [0.0; LANES];
@@ -320,9 +406,11 @@ impl Integrand {
         if let Some((m, j)) = self.choose(plan, lo, hi) {
             let n = LANES * (j + 1);
             let width = len / m as f64;
+            let d_hi = self.c.s_theta - hi;
             for p in 0..m {
                 let mid = lo + (p as f64 + 0.5) * width;
-                out.add(self.panel(&rules[j], n, mid, 0.5 * width));
+                let dmid = d_hi + ((m - p) as f64 - 0.5) * width;
+                out.add(self.panel(&rules[j], n, mid, 0.5 * width, dmid));
             }
             return out;
         }
@@ -335,7 +423,8 @@ impl Integrand {
             let left = if guard >= 400 { lo } else { right - width };
             let half = 0.5 * (right - left);
             let j = plan.rule_for(half, real, off).unwrap_or(RULES - 1);
-            out.add(self.panel(&rules[j], LANES * (j + 1), 0.5 * (left + right), half));
+            let dmid = (self.c.s_theta - right) + half;
+            out.add(self.panel(&rules[j], LANES * (j + 1), 0.5 * (left + right), half, dmid));
             right = left;
             guard += 1;
         }
@@ -420,8 +509,34 @@ impl Hodograph {
         b * u2 <= 1e6 * g && vy * vy >= 3e-8 * u2
     }
 
-    /// The flight of a launch (vx > 0, vy of any sign; m/s) to the catch height
-    /// `catch_height_m` relative to the release (see [`crate::flight::Catch`]; no updraft).
+    /// The flight of a launch with horizontal velocity `vx` > 0 and vertical `vy` of any
+    /// sign (m/s) to the catch height `catch_height_m` relative to the release (m, any
+    /// sign): the first time the ball is at that height while descending (see
+    /// [`crate::flight::Catch`]; no updraft here). Gravity g (m/s²), drag rate b ≥ 0 (1/m).
+    ///
+    /// The apex fields are `Some` only for an upward launch (vy > 0); the landing velocity
+    /// is (u, u tan φ_L), u the horizontal speed at the catch. A catch at release height
+    /// of an upward launch gives exactly the numbers of [`Hodograph::flight`] (flight
+    /// time, apex, distance = range; the landing velocity to rounding).
+    ///
+    /// Errors: [`FlightError::CatchUnreachable`] for a catch height at or above the apex,
+    /// or not below the release for a level or downward launch; a parameter error naming
+    /// a non-finite velocity or a catch height outside [`Param::CatchHeight`]'s range;
+    /// [`FlightError::Unsupported`] for vx = 0 (the vertical closed form is the model's).
+    ///
+    /// ```
+    /// use cascade::flight::{FlightError, Hodograph};
+    /// let h = Hodograph::default();
+    /// // a 6 m/s throw at 60° with b = 0.0078 1/m, caught 0.3 m below the release
+    /// let (vx, vy) = (3.0, 27f64.sqrt());
+    /// let f = h.flight_to(9.80665, 0.0078, vx, vy, -0.3)?;
+    /// let top = h.flight(9.80665, 0.0078, vx, vy);
+    /// assert!(f.flight_time_s > top.flight_time_s && f.landing_vy_m_s < 0.0);
+    /// // above the apex: an error that says so
+    /// let e = h.flight_to(9.80665, 0.0078, vx, vy, 2.0).unwrap_err();
+    /// assert!(matches!(e, FlightError::CatchUnreachable { apex_height_m: Some(_), .. }));
+    /// # Ok::<(), FlightError>(())
+    /// ```
     pub fn flight_to(
         &self,
         g: f64,
@@ -430,19 +545,27 @@ impl Hodograph {
         vy: f64,
         catch_height_m: f64,
     ) -> Result<PlanarFlight, FlightError> {
-        if catch_height_m == 0.0 && vy > 0.0 {
-            let f = self.flight(g, b, vx, vy);
-            let launch = crate::flight::Launch::from_velocity(vx, vy)?;
-            return Ok(PlanarFlight::from_flight(&f, &launch));
+        let local;
+        let plan = if self.tolerance == DEFAULT_TOLERANCE {
+            Plan::default_plan()
+        } else {
+            local = Plan::new(self.tolerance);
+            &local
+        };
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: `flight_to_avx2` only enables AVX2, which the CPU was just found to
+            // support; same IEEE operations as the portable path (see `flight`).
+            #[allow(unsafe_code)]
+            return unsafe { flight_to_avx2(plan, g, b, vx, vy, catch_height_m) };
         }
-        Err(FlightError::Unsupported {
-            model: "quadratic",
-            what: "a catch height by the hodograph (not yet)",
-        })
+        flight_to_with(plan, g, b, vx, vy, catch_height_m)
     }
 
-    /// The flights of many launches `(vx, vy, catch height)` (as [`Hodograph::flight_to`])
-    /// into `out` (the shorter length).
+    /// The flights of many launches `(vx, vy, catch height)` (as [`Hodograph::flight_to`],
+    /// each launch with its own catch height) into `out`, eight in lockstep; results are
+    /// bit-identical to [`Hodograph::flight_to`]. Fills the first min(launches.len(),
+    /// out.len()) entries; any length works.
     pub fn flights_to(
         &self,
         g: f64,
@@ -450,9 +573,32 @@ impl Hodograph {
         launches: &[(f64, f64, f64)],
         out: &mut [Result<PlanarFlight, FlightError>],
     ) {
-        for (&(vx, vy, h), o) in launches.iter().zip(out.iter_mut()) {
-            *o = self.flight_to(g, b, vx, vy, h);
+        let local;
+        let plan = if self.tolerance == DEFAULT_TOLERANCE {
+            Plan::default_plan()
+        } else {
+            local = Plan::new(self.tolerance);
+            &local
+        };
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: as in `flights`: AVX-512F was just found, same IEEE operations.
+            #[allow(unsafe_code)]
+            unsafe {
+                flights_to_avx512(plan, g, b, launches, out)
+            };
+            return;
         }
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: as in `flights`: AVX2 was just found, same IEEE operations.
+            #[allow(unsafe_code)]
+            unsafe {
+                flights_to_avx2(plan, g, b, launches, out)
+            };
+            return;
+        }
+        flights_to_slice(plan, g, b, launches, out);
     }
 
     /// The flights of many launches `(vx, vy)` (as [`Hodograph::flight`]) into `out`,
@@ -516,6 +662,58 @@ unsafe fn flights_avx2(plan: &Plan, g: f64, b: f64, v: &[(f64, f64)], out: &mut 
     flights_slice(plan, g, b, v, out)
 }
 
+/// [`flights_to_slice`] compiled for AVX-512.
+///
+/// # Safety
+/// The CPU must support AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[allow(unsafe_code)]
+unsafe fn flights_to_avx512(
+    plan: &Plan,
+    g: f64,
+    b: f64,
+    v: &[(f64, f64, f64)],
+    out: &mut [Result<PlanarFlight, FlightError>],
+) {
+    flights_to_slice(plan, g, b, v, out)
+}
+
+/// [`flights_to_slice`] compiled for AVX2.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(unsafe_code)]
+unsafe fn flights_to_avx2(
+    plan: &Plan,
+    g: f64,
+    b: f64,
+    v: &[(f64, f64, f64)],
+    out: &mut [Result<PlanarFlight, FlightError>],
+) {
+    flights_to_slice(plan, g, b, v, out)
+}
+
+/// [`flight_to_with`] compiled for AVX2.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(unsafe_code)]
+unsafe fn flight_to_avx2(
+    plan: &Plan,
+    g: f64,
+    b: f64,
+    vx: f64,
+    vy: f64,
+    h: f64,
+) -> Result<PlanarFlight, FlightError> {
+    flight_to_with(plan, g, b, vx, vy, h)
+}
+
 /// [`flight_with`] compiled for AVX2: the lane loops then run four nodes per instruction.
 ///
 /// # Safety
@@ -541,6 +739,12 @@ struct Batch<const N: usize> {
     s_star: [f64; N],
     sigma: [f64; N],
     s_theta: [f64; N],
+    /// The top of the descent, min(0, s_θ): the apex, or the launch when it is level
+    /// or downward.
+    top: [f64; N],
+    tan_t: [f64; N],
+    sec_t: [f64; N],
+    precise: [bool; N],
 }
 
 /// The three integrals of N lanes.
@@ -630,17 +834,29 @@ impl<const N: usize> Batch<N> {
     #[inline(always)]
     fn lane(&self, l: usize) -> Integrand {
         Integrand {
-            k: self.k[l],
-            a: self.a[l],
-            f_theta: self.f_theta[l],
+            c: self.consts(l),
             s_star: self.s_star[l],
             sigma: self.sigma[l],
         }
     }
 
-    /// The integrands, s_θ and the first landing guess of every lane.
     #[inline(always)]
-    fn prepare(g: f64, b: f64, vx: &[f64; N], vy: &[f64; N]) -> (Self, [f64; N]) {
+    fn consts(&self, l: usize) -> Consts {
+        Consts {
+            k: self.k[l],
+            a: self.a[l],
+            f_theta: self.f_theta[l],
+            s_theta: self.s_theta[l],
+            tan_t: self.tan_t[l],
+            sec_t: self.sec_t[l],
+            precise: self.precise[l],
+        }
+    }
+
+    /// The integrands, s_θ, the top of the descent and the first guess of the catch of
+    /// every lane, for launches (vx, vy) caught at heights h.
+    #[inline(always)]
+    fn prepare(g: f64, b: f64, vx: &[f64; N], vy: &[f64; N], h: &[f64; N]) -> (Self, [f64; N]) {
         let k = b / g;
         let mut bt = Batch {
             k: [k; N],
@@ -649,67 +865,112 @@ impl<const N: usize> Batch<N> {
             s_star: [f64::INFINITY; N],
             sigma: [f64::NEG_INFINITY; N],
             s_theta: [0.0; N],
+            top: [0.0; N],
+            tan_t: [0.0; N],
+            sec_t: [0.0; N],
+            precise: [false; N],
         };
         let mut s_l = [0.0; N];
         let mut c_all = [0.0; N];
         let mut sec_all = [0.0; N];
+        let mut s_up_all = [0.0; N];
         let mut newton = [false; N];
         for l in 0..N {
-            let (vx, vy) = (vx[l], vy[l]);
+            let (vx, vy, h) = (vx[l], vy[l], h[l]);
             let tan_t = vy / vx;
             let sec_t = (vy * vy + vx * vx).sqrt() / vx;
-            // asinh(tan θ) = ln(tan θ + sec θ), without cancellation for θ > 0
-            let s_theta = lanes::ln_one(tan_t + sec_t);
+            // asinh(tan θ) without the loss of ln(tan θ + sec θ) at low angles
+            let s_theta = lanes::asinh_one(tan_t, sec_t);
             let f_theta = tan_t * sec_t + s_theta;
             let a = 1.0 / (vx * vx);
-            // The zeros of w: F(s) = C, C = F(s_θ) + a/k, F(s) = sinh(2s)/2 + s. Below the
-            // apex a pair sits near Im s = ±π/2 at Re s ≈ -asinh(2C)/2 ≈ -ln(4C + 1)/2; the
-            // real one s* > s_θ obeys (e^{2s} - 1)/4 ≤ F(s) ≤ e^{2s}/4 + s for s ≥ 0, so
-            // s_lo = ln(4(C - s_up))/2 ≤ s* ≤ s_up = ln(4C + 1)/2, a bracket of width
-            // ≈ (4 s_up + 1)/(8C): the lower end is all the panel choice needs. (k = 0:
-            // C = ∞, both infinite.)
+            // The zeros of w: F(s) = C, C = F(s_θ) + a/k, F(s) = sinh(2s)/2 + s (odd).
+            // For C ≥ 0 a pair sits near Im s = ±π/2 at Re s ≈ -asinh(2C)/2 ≈ -ln(4C +
+            // 1)/2; the real one s* > s_θ obeys (e^{2s} - 1)/4 ≤ F(s) ≤ e^{2s}/4 + s for
+            // s ≥ 0, so s_lo = ln(4(C - s_up))/2 ≤ s* ≤ s_up = ln(4C + 1)/2, a bracket of
+            // width ≈ (4 s_up + 1)/(8C): the lower end is all the panel choice needs.
+            // C < 0 (a downward launch faster than the terminal speed): the mirror image,
+            // s* ∈ (s_θ, 0) and the pair at Re s > 0, right of every panel (distance
+            // ≥ π/2). (k = 0: C = ∞, both infinite.)
             let c = f_theta + a / k;
-            let s_up = 0.5 * lanes::ln_one(4.0 * c + 1.0);
-            let fast = c > 2.0 * s_up + 1.0;
-            let s_lo = 0.5 * lanes::ln_one(4.0 * (c - s_up));
+            let ac = c.abs();
+            let s_up = 0.5 * lanes::ln_one(4.0 * ac + 1.0);
+            let fast = ac > 2.0 * s_up + 1.0;
+            let s_lo = 0.5 * lanes::ln_one(4.0 * (ac - s_up));
             let drag = k > 0.0;
-            bt.sigma[l] = if drag { -s_up } else { f64::NEG_INFINITY };
+            let below = c < 0.0;
+            bt.sigma[l] = if !drag {
+                f64::NEG_INFINITY
+            } else if below {
+                f64::INFINITY
+            } else {
+                -s_up
+            };
             bt.s_star[l] = if drag {
                 s_lo.max(s_theta + 1e-12)
             } else {
                 f64::INFINITY
             };
-            newton[l] = drag && !fast;
+            newton[l] = drag && (below || !fast);
             c_all[l] = c;
             sec_all[l] = sec_t;
+            s_up_all[l] = s_up;
             bt.a[l] = a;
             bt.f_theta[l] = f_theta;
             bt.s_theta[l] = s_theta;
+            let top = s_theta.min(0.0);
+            bt.top[l] = top;
+            bt.tan_t[l] = tan_t;
+            bt.sec_t[l] = sec_t;
+            bt.precise[l] = k * f_theta.abs() > PRECISE_RATIO * a;
 
-            // Landing: G(s) = g·y(s) = h + ∫_s^0 fy ds', increasing in s, G(0) = h > 0.
-            // First guess: first order in drag, G(-S - δ) = 0 with S = s_θ,
-            // δ = 2(k/a) J / (sinh S cosh S), J = ∫_0^S sinh cosh F ds
-            //   = sinh 4S/32 - S/8 + S cosh 2S/4 - sinh 2S/8 (series 2S³/3 + 2S⁵/5 for
-            // small S).
-            let big_s = s_theta;
-            let s2 = big_s * big_s;
-            let j_small = big_s * s2 * (2.0 / 3.0 + 0.4 * s2);
-            let sinh2 = 2.0 * tan_t * sec_t;
-            let cosh2 = tan_t * tan_t + sec_t * sec_t;
-            let j_big = sinh2 * cosh2 / 16.0 - big_s / 8.0 + big_s * cosh2 / 4.0 - sinh2 / 8.0;
-            let j = if big_s < 0.1 { j_small } else { j_big };
-            let delta = (2.0 * (k / a) * j / (tan_t * sec_t)).min(1.0 + big_s);
-            s_l[l] = -big_s - if delta.is_finite() { delta } else { 0.0 };
+            // The catch: G(s) = g·y(s) = ∫_s^{s_θ} fy ds' = g h, G increasing in s below
+            // top = min(0, s_θ). First guess: first order in drag. Without drag
+            // sinh² s0 = tan²θ - 2gh/vx² (the ideal catch, s0 < 0); with it
+            // G(s0 - δ) = g h for δ = (k/a) J/(sinh s0 cosh s0) with J = ∫_{s0}^S
+            // sinh cosh (F(S) - F) ds = F(S)·a g h - P(S) + P(s0), S = s_θ,
+            // P(s) = ∫_0^s sinh cosh F ds' = sinh 4s/32 - s/8 + s cosh 2s/4 - sinh 2s/8
+            // (odd; series 2s³/3 + 2s⁵/5 for small s). For h = 0: s0 = -S and J = -2P(S).
+            let e = vy * vy - 2.0 * g * h;
+            let e = e.max(0.0);
+            let tan0 = e.sqrt() / vx;
+            let sec0 = (e + vx * vx).sqrt() / vx;
+            let s0 = lanes::asinh_one(tan0, sec0);
+            let p_of = |s: f64, tan: f64, sec: f64| {
+                let s_abs = s.abs();
+                let s2 = s * s;
+                let p_small = s * s2 * (2.0 / 3.0 + 0.4 * s2);
+                let sinh2 = 2.0 * tan * sec;
+                let cosh2 = tan * tan + sec * sec;
+                let p_big = sinh2 * cosh2 / 16.0 - s / 8.0 + s * cosh2 / 4.0 - sinh2 / 8.0;
+                if s_abs < 0.1 {
+                    p_small
+                } else {
+                    p_big
+                }
+            };
+            let p_theta = p_of(s_theta, tan_t, sec_t);
+            let p0 = p_of(s0, tan0, sec0);
+            // (the h term only where h ≠ 0: F(S)·a could overflow to ∞, and ∞·0 is NaN)
+            let fagh = if h == 0.0 { 0.0 } else { f_theta * a * g * h };
+            let j = 0.5 * (p_theta + p0) - 0.5 * fagh;
+            let delta = (2.0 * (k / a) * j / (tan0 * sec0)).min(1.0 + s0);
+            let guess = -s0 - if delta.is_finite() { delta } else { 0.0 };
+            // strictly below the top (G' = -fy vanishes at the apex)
+            s_l[l] = if guess < top {
+                guess
+            } else {
+                top - 1e-3 * (1.0 + top.abs())
+            };
         }
         for l in 0..N {
             if newton[l] {
-                bt.s_star[l] = strong_drag_s_star(
+                bt.s_star[l] = s_star_bound(
                     bt.k[l],
                     bt.a[l],
                     bt.s_theta[l],
                     sec_all[l],
                     c_all[l],
-                    0.5 * lanes::ln_one(4.0 * c_all[l] + 1.0),
+                    s_up_all[l],
                 );
             }
         }
@@ -729,7 +990,7 @@ impl<const N: usize> Batch<N> {
             inv_w: [0.0; N],
         };
         for l in 0..N {
-            let q = point_of(self.k[l], self.a[l], self.f_theta[l], s[l]);
+            let q = point_of(&self.consts(l), s[l]);
             p.ft[l] = q.ft;
             p.fx[l] = q.fx;
             p.fy[l] = q.fy;
@@ -744,10 +1005,11 @@ impl<const N: usize> Batch<N> {
     /// Adds w·(the three integrands) at the nodes mid + half·x of every lane.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn add_node(
+    fn add_node<const PRECISE: bool>(
         &self,
         mid: &[f64; N],
         half: &[f64; N],
+        dmid: &[f64; N],
         x: &[f64; N],
         w: &[f64; N],
         t: &mut [f64; N],
@@ -755,12 +1017,7 @@ impl<const N: usize> Batch<N> {
         ys: &mut [f64; N],
     ) {
         for l in 0..N {
-            let v = node_values(
-                self.k[l],
-                self.a[l],
-                self.f_theta[l],
-                mid[l] + half[l] * x[l],
-            );
+            let v = node_values::<PRECISE>(&self.consts(l), mid[l], half[l], x[l], dmid[l]);
             t[l] += w[l] * v.0;
             xs[l] += w[l] * v.1;
             ys[l] += w[l] * v.2;
@@ -771,6 +1028,24 @@ impl<const N: usize> Batch<N> {
     /// [`Integrand::integrate`] would do lane by lane.
     #[inline(always)]
     fn integrate(
+        &self,
+        plan: &Plan,
+        nodes: &mut Nodes<N>,
+        lo: &[f64; N],
+        hi: &[f64; N],
+        active: &[bool; N],
+    ) -> SumsN<N> {
+        // The form without cancellation only when some lane needs it: each lane selects
+        // its own form, so its bits do not depend on its neighbours.
+        if self.precise.iter().any(|&p| p) {
+            self.integrate_with::<true>(plan, nodes, lo, hi, active)
+        } else {
+            self.integrate_with::<false>(plan, nodes, lo, hi, active)
+        }
+    }
+
+    #[inline(always)]
+    fn integrate_with<const PRECISE: bool>(
         &self,
         plan: &Plan,
         nodes: &mut Nodes<N>,
@@ -808,9 +1083,16 @@ impl<const N: usize> Batch<N> {
         for p in 0..m_max {
             let mut mid = [0.0; N];
             let mut half = [0.0; N];
+            let mut dmid = [0.0; N];
             for l in 0..N {
                 mid[l] = lo[l] + (p as f64 + 0.5) * width[l];
                 half[l] = 0.5 * width[l];
+                // s_θ - mid from the top end (as `Integrand::integrate`); only the form
+                // without cancellation reads it
+                if PRECISE {
+                    dmid[l] =
+                        (self.s_theta[l] - hi[l]) + ((m[l] as f64 - p as f64) - 0.5) * width[l];
+                }
             }
             // The LANES partial sums of each integral as separate locals (the loop over
             // them unrolled by hand), so that they stay in registers.
@@ -818,10 +1100,18 @@ impl<const N: usize> Batch<N> {
             let (mut x0, mut x1, mut x2, mut x3) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N]);
             let (mut y0, mut y1, mut y2, mut y3) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N]);
             for (xc, wc) in nodes.xs[..chunks].iter().zip(&nodes.ws[..chunks]) {
-                self.add_node(&mid, &half, &xc[0], &wc[0], &mut t0, &mut x0, &mut y0);
-                self.add_node(&mid, &half, &xc[1], &wc[1], &mut t1, &mut x1, &mut y1);
-                self.add_node(&mid, &half, &xc[2], &wc[2], &mut t2, &mut x2, &mut y2);
-                self.add_node(&mid, &half, &xc[3], &wc[3], &mut t3, &mut x3, &mut y3);
+                self.add_node::<PRECISE>(
+                    &mid, &half, &dmid, &xc[0], &wc[0], &mut t0, &mut x0, &mut y0,
+                );
+                self.add_node::<PRECISE>(
+                    &mid, &half, &dmid, &xc[1], &wc[1], &mut t1, &mut x1, &mut y1,
+                );
+                self.add_node::<PRECISE>(
+                    &mid, &half, &dmid, &xc[2], &wc[2], &mut t2, &mut x2, &mut y2,
+                );
+                self.add_node::<PRECISE>(
+                    &mid, &half, &dmid, &xc[3], &wc[3], &mut t3, &mut x3, &mut y3,
+                );
             }
             let at = [t0, t1, t2, t3];
             let ax = [x0, x1, x2, x3];
@@ -839,46 +1129,92 @@ impl<const N: usize> Batch<N> {
     }
 }
 
-/// s* for strong drag (C small): Newton, monotone from above because F is increasing and
-/// convex for s > 0, from the smaller of two upper bounds; 10% margin for the iterate
-/// still being above s*.
-fn strong_drag_s_star(k: f64, a: f64, s_theta: f64, sec_t: f64, c: f64, s_up: f64) -> f64 {
+/// A lower bound of s* (the real zero of w beyond s_θ, F(s*) = C) when the bracket of
+/// [`Batch::prepare`] is too wide: strong drag (C small), or C < 0.
+///
+/// C ≥ 0: s* ≥ 0, where F is increasing and convex: Newton is monotone from above, from
+/// the smaller of two upper bounds (s_up, and the tangent at s_θ when s_θ ≥ 0, F convex
+/// there too); 10% margin for the iterate still being above s*.
+/// C < 0: s* ∈ (s_θ, 0), and r = -s* solves F(r) = -C (F odd) in the convex region: the
+/// same Newton from above on r, from s_up(|C|) or the tangent at -s_θ, so that -r is a
+/// lower bound of s* at every iterate; as is the tangent at s_θ (F concave below 0).
+fn s_star_bound(k: f64, a: f64, s_theta: f64, sec_t: f64, c: f64, s_up: f64) -> f64 {
     let tangent = s_theta + (a / k) / (2.0 * sec_t * sec_t);
-    let mut s = tangent.min(s_up);
+    let target = c.abs();
+    let mut s = if c < 0.0 {
+        s_up.min(-tangent)
+    } else if s_theta >= 0.0 {
+        tangent.min(s_up)
+    } else {
+        s_up
+    };
+    // the distance from s to the launch end of its problem
+    let end = if c < 0.0 { -s_theta } else { s_theta };
     for _ in 0..6 {
         let (sh, ch) = lanes::sinh_cosh_one(s);
-        let step = (sh * ch + s - c) / (2.0 * ch * ch);
+        let step = (sh * ch + s - target) / (2.0 * ch * ch);
         s -= step;
-        if step.abs() < 1e-3 * (s - s_theta).abs() {
+        if step.abs() < 1e-3 * (s - end).abs() {
             break;
         }
     }
-    let s_lo = s_theta + 0.9 * (s - s_theta);
-    s_lo.max(s_theta + 1e-12)
+    let bound = if c < 0.0 {
+        (-s).max(tangent)
+    } else {
+        s_theta + 0.9 * (s - s_theta)
+    };
+    bound.max(s_theta + 1e-12)
 }
 
-/// Flies N launches in lockstep (see [`Batch`]).
+/// What the lockstep flight leaves per lane: the integrals from the apex up to the launch
+/// (`up`, zero for a level or downward launch) and from the catch up to the top
+/// (`down`), the integrand values at the catch, and whether the catch is out of reach.
+struct Raw<const N: usize> {
+    up: SumsN<N>,
+    down: SumsN<N>,
+    p: PointN<N>,
+    unreachable: [bool; N],
+}
+
+/// Flies N launches (vx > 0, vy any sign) to their catch heights h in lockstep (see
+/// [`Batch`]): the first s_L < min(0, s_θ) with g·y(s_L) = g h, by Halley steps.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)]
-fn flights_with<const N: usize>(
+fn flights_raw<const N: usize>(
     plan: &Plan,
     nodes: &mut Nodes<N>,
     g: f64,
     b: f64,
     vx: &[f64; N],
     vy: &[f64; N],
-) -> [Flight; N] {
-    let (bt, mut s_l) = Batch::<N>::prepare(g, b, vx, vy);
-    let all = [true; N];
-    let up = bt.integrate(plan, nodes, &[0.0; N], &bt.s_theta, &all);
-    // Landing: G(s) = g·y(s) = h + ∫_s^0 fy ds', increasing in s, G(0) = h > 0.
-    let mut down = bt.integrate(plan, nodes, &s_l, &[0.0; N], &all);
+    h: &[f64; N],
+) -> Raw<N> {
+    let (bt, mut s_l) = Batch::<N>::prepare(g, b, vx, vy, h);
+    let mut rising = [false; N];
+    for l in 0..N {
+        rising[l] = bt.s_theta[l] > 0.0;
+    }
+    // Launch to apex, only where the ball rises (it never visits [s_θ, 0] otherwise,
+    // where s* may lie for a downward launch faster than the terminal speed).
+    let up = bt.integrate(plan, nodes, &[0.0; N], &bt.s_theta, &rising);
+    // G(s) = g·y(s) = up.y + ∫_s^top fy ds', increasing in s below the top; the target
+    // g h must lie below G(top) = g·H (or 0 for a level or downward launch).
+    let mut gh = [0.0; N];
+    let mut unreachable = [false; N];
+    let mut live = [false; N];
+    for l in 0..N {
+        gh[l] = g * h[l];
+        let apex_m = up.y[l] / g;
+        unreachable[l] = !(h[l] < apex_m);
+        live[l] = !unreachable[l];
+    }
+    let mut down = bt.integrate(plan, nodes, &s_l, &bt.top, &live);
     let mut p = bt.point(&s_l);
     let mut gval = [0.0; N];
     for l in 0..N {
-        gval[l] = up.y[l] + down.y[l];
+        gval[l] = up.y[l] + down.y[l] - gh[l];
     }
-    let mut done = [false; N];
+    let mut done = unreachable;
     for _ in 0..60 {
         // One safeguarded Halley step per unfinished lane, the integrals carried along.
         let mut s_new = [0.0; N];
@@ -898,9 +1234,10 @@ fn flights_with<const N: usize>(
             if !step.is_finite() {
                 done[l] = true;
             }
-            // never step past the apex
-            let step = if s_l[l] + step >= 0.0 {
-                0.5 * (-s_l[l])
+            // never step past the top (the apex, or a downward launch)
+            let top = bt.top[l];
+            let step = if s_l[l] + step >= top {
+                0.5 * (top - s_l[l])
             } else {
                 step
             };
@@ -944,7 +1281,7 @@ fn flights_with<const N: usize>(
                 down.t[l] -= ct;
                 down.x[l] -= cx;
                 down.y[l] -= cy;
-                gval[l] = up.y[l] + down.y[l];
+                gval[l] = up.y[l] + down.y[l] - gh[l];
                 s_l[l] = s_new[l];
                 p.ft[l] = p_new.ft[l];
                 p.fx[l] = p_new.fx[l];
@@ -961,18 +1298,37 @@ fn flights_with<const N: usize>(
             break;
         }
     }
+    Raw {
+        up,
+        down,
+        p,
+        unreachable,
+    }
+}
+
+/// Flies N launches back to release height, as [`Hodograph::flight`] reports them.
+#[inline(always)]
+fn flights_with<const N: usize>(
+    plan: &Plan,
+    nodes: &mut Nodes<N>,
+    g: f64,
+    b: f64,
+    vx: &[f64; N],
+    vy: &[f64; N],
+) -> [Flight; N] {
+    let r = flights_raw(plan, nodes, g, b, vx, vy, &[0.0; N]);
     // landing velocity: u = sqrt(1/w), speed = u cosh s, angle = atan(-sinh s); in plain
     // lane loops (vectorized) before the lanes become Flights
     let mut speed = [0.0; N];
     let mut angle = [0.0; N];
     let mut out = [[0.0; N]; 4];
     for l in 0..N {
-        speed[l] = p.inv_w[l].sqrt() * p.ch[l];
-        angle[l] = lanes::atan_one(-p.sh[l]);
-        out[0][l] = (up.t[l] + down.t[l]) / g;
-        out[1][l] = up.t[l] / g;
-        out[2][l] = up.y[l] / g;
-        out[3][l] = (up.x[l] + down.x[l]) / g;
+        speed[l] = r.p.inv_w[l].sqrt() * r.p.ch[l];
+        angle[l] = lanes::atan_one(-r.p.sh[l]);
+        out[0][l] = (r.up.t[l] + r.down.t[l]) / g;
+        out[1][l] = r.up.t[l] / g;
+        out[2][l] = r.up.y[l] / g;
+        out[3][l] = (r.up.x[l] + r.down.x[l]) / g;
     }
     std::array::from_fn(|l| Flight {
         flight_time_s: out[0][l],
@@ -981,6 +1337,50 @@ fn flights_with<const N: usize>(
         range_m: out[3][l],
         landing_speed_m_s: speed[l],
         landing_angle_rad: angle[l],
+    })
+}
+
+/// Flies N launches to their catch heights, as [`Hodograph::flight_to`] reports them
+/// (inputs already checked).
+#[inline(always)]
+fn flights_to_with<const N: usize>(
+    plan: &Plan,
+    nodes: &mut Nodes<N>,
+    g: f64,
+    b: f64,
+    vx: &[f64; N],
+    vy: &[f64; N],
+    h: &[f64; N],
+) -> [Result<PlanarFlight, FlightError>; N] {
+    let r = flights_raw(plan, nodes, g, b, vx, vy, h);
+    let mut out = [[0.0; N]; 6];
+    for l in 0..N {
+        let u = r.p.inv_w[l].sqrt();
+        out[0][l] = (r.up.t[l] + r.down.t[l]) / g;
+        out[1][l] = r.up.t[l] / g;
+        out[2][l] = r.up.y[l] / g;
+        out[3][l] = (r.up.x[l] + r.down.x[l]) / g;
+        out[4][l] = u;
+        // u tan φ_L, tan φ = sinh s
+        out[5][l] = u * r.p.sh[l];
+    }
+    std::array::from_fn(|l| {
+        let rising = vy[l] > 0.0;
+        if r.unreachable[l] {
+            return Err(FlightError::CatchUnreachable {
+                catch_height_m: h[l],
+                apex_height_m: rising.then_some(out[2][l]),
+                elevation_deg: vy[l].atan2(vx[l]).to_degrees(),
+            });
+        }
+        Ok(PlanarFlight {
+            flight_time_s: out[0][l],
+            apex_time_s: rising.then_some(out[1][l]),
+            apex_height_m: rising.then_some(out[2][l]),
+            distance_m: out[3][l],
+            landing_vx_m_s: out[4][l],
+            landing_vy_m_s: out[5][l],
+        })
     })
 }
 
@@ -1003,6 +1403,82 @@ fn flights_slice(plan: &Plan, g: f64, b: f64, v: &[(f64, f64)], out: &mut [Fligh
         let f = flights_with::<BATCH>(plan, &mut nodes, g, b, &vx, &vy);
         oi.copy_from_slice(&f[..oi.len()]);
     }
+}
+
+/// The checks of one launch to a catch height: vx > 0 and finite, vy finite, h in
+/// [`Param::CatchHeight`]'s range; a level or downward launch needs h < 0.
+fn check_launch_to(vx: f64, vy: f64, h: f64) -> Result<(), FlightError> {
+    Param::HorizontalVelocity.check(vx)?;
+    if vx == 0.0 {
+        return Err(FlightError::Unsupported {
+            model: "quadratic",
+            what: "a vertical launch (vx = 0) by the hodograph (its closed form is the model's)",
+        });
+    }
+    if !vy.is_finite() {
+        return Err(Param::Elevation.check(f64::NAN).unwrap_err().into());
+    }
+    Param::CatchHeight.check(h)?;
+    if vy <= 0.0 && h >= 0.0 {
+        return Err(FlightError::CatchUnreachable {
+            catch_height_m: h,
+            apex_height_m: None,
+            elevation_deg: vy.atan2(vx).to_degrees(),
+        });
+    }
+    Ok(())
+}
+
+/// A stand-in for a launch that failed its checks, so that its lane flies something
+/// harmless in lockstep (its result is discarded).
+const FILLER: (f64, f64, f64) = (1.0, 1.0, 0.0);
+
+/// Flies every launch `(vx, vy, h)` of `v` to its catch into `out` (the shorter of the
+/// two), BATCH at a time; launches that fail their checks get the error, and lanes
+/// without a launch (the remainder) fly a filler.
+#[inline(always)]
+fn flights_to_slice(
+    plan: &Plan,
+    g: f64,
+    b: f64,
+    v: &[(f64, f64, f64)],
+    out: &mut [Result<PlanarFlight, FlightError>],
+) {
+    let n = v.len().min(out.len());
+    let (v, out) = (&v[..n], &mut out[..n]);
+    let mut nodes = Nodes::new();
+    for (vi, oi) in v.chunks(BATCH).zip(out.chunks_mut(BATCH)) {
+        let checked: [Result<(), FlightError>; BATCH] = std::array::from_fn(|l| match vi.get(l) {
+            Some(&(vx, vy, h)) => check_launch_to(vx, vy, h),
+            None => Ok(()),
+        });
+        let lane = |l: usize| match (vi.get(l), &checked[l]) {
+            (Some(&x), Ok(())) => x,
+            _ => FILLER,
+        };
+        let vx: [f64; BATCH] = std::array::from_fn(|l| lane(l).0);
+        let vy: [f64; BATCH] = std::array::from_fn(|l| lane(l).1);
+        let h: [f64; BATCH] = std::array::from_fn(|l| lane(l).2);
+        let f = flights_to_with::<BATCH>(plan, &mut nodes, g, b, &vx, &vy, &h);
+        for ((o, r), c) in oi.iter_mut().zip(f).zip(checked) {
+            *o = c.and(r);
+        }
+    }
+}
+
+/// One launch to a catch height (checked).
+#[inline(always)]
+fn flight_to_with(
+    plan: &Plan,
+    g: f64,
+    b: f64,
+    vx: f64,
+    vy: f64,
+    h: f64,
+) -> Result<PlanarFlight, FlightError> {
+    check_launch_to(vx, vy, h)?;
+    let [r] = flights_to_with::<1>(plan, &mut Nodes::new(), g, b, &[vx], &[vy], &[h]);
+    r
 }
 
 #[cfg(test)]

@@ -69,6 +69,21 @@ pub(crate) fn sinh_cosh_one(s: f64) -> (f64, f64) {
     )
 }
 
+/// sinh r for abs(r) ≤ 0.35 to about 1 ulp, the odd Taylor polynomial of
+/// [`sinh_cosh_one`] (degree 13, truncation below 1e-17 relative), branch-free and
+/// without cancellation for small r. Beyond that range the result is meaningless (not
+/// a trap).
+#[inline(always)]
+pub(crate) fn sinh_small_one(r: f64) -> f64 {
+    let c = &EXP_C;
+    let z = r * r;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    // r + r³(1/3! + …): the leading term exact, the rest a small correction
+    let rest = ((c[3] + c[5] * z) + (c[7] + c[9] * z) * z2) + (c[11] + c[13] * z) * z4;
+    r + (r * z) * rest
+}
+
 /// atan x to about 1 ulp, branch-free (one division), so that loops over it vectorize.
 ///
 /// fdlibm's `atan`: |x| is reduced to |t| ≤ 7/16 by atan x = atan c + atan((x - c)/(1 +
@@ -171,6 +186,27 @@ pub(crate) fn ln_one(x: f64) -> f64 {
     e * LN2_HI - ((hfsq - (s * (hfsq + r) + e * LN2_LO)) - f)
 }
 
+/// ln(1 + x) for x > -1, to a few ulps, branch-free (see [`ln_one`]): with u = 1 + x
+/// rounded, ln(1 + x) = ln u + ln(1 + (1 + x - u)/u) ≈ ln u - ((u - 1) - x)/u, where
+/// u - 1 is exact and (u - 1) - x is the rounding error of 1 + x. For x below half an
+/// ulp of 1, u = 1 and the result is x itself.
+#[inline(always)]
+pub(crate) fn ln_1p_one(x: f64) -> f64 {
+    let u = 1.0 + x;
+    ln_one(u) - ((u - 1.0) - x) / u
+}
+
+/// asinh t = ln(t + sec) from t and sec = sqrt(1 + t²) (given: the caller has it), to a
+/// few ulps for every t, branch-free: for |t| the argument t + sec is 1 + |t| + t²/(1 +
+/// sec), so asinh|t| = ln_1p(|t| + |t|·(|t|/(1 + sec))) keeps the relative precision of
+/// small t that ln(t + sec), the log of 1 + O(t), loses; odd in t. (|t|/(1 + sec) ≤ 1:
+/// no overflow before t + sec itself overflows.)
+#[inline(always)]
+pub(crate) fn asinh_one(t: f64, sec: f64) -> f64 {
+    let at = t.abs();
+    ln_1p_one(at + at * (at / (1.0 + sec))).copysign(t)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -213,6 +249,19 @@ mod tests {
     }
 
     #[test]
+    fn sinh_small_is_within_one_ulp_of_std() {
+        let mut r = 1e-300;
+        while r < 0.35 {
+            for v in [r, -r] {
+                let (a, b) = (sinh_small_one(v), v.sinh());
+                assert!((a - b).abs() <= f64::EPSILON * b.abs(), "{v}: {a} vs {b}");
+            }
+            r *= 1.000_123_4;
+        }
+        assert_eq!(sinh_small_one(0.0), 0.0);
+    }
+
+    #[test]
     fn sinh_cosh_match_std() {
         let mut x = -12.0;
         while x < 12.0 {
@@ -225,5 +274,45 @@ mod tests {
         assert_eq!((sh, ch), (1e-10, 1.0));
         let (sh, ch) = sinh_cosh_one(800.0);
         assert!(sh.is_finite() && ch.is_finite() && sh > 1e307);
+    }
+
+    /// ln_1p against std's ln_1p over 1e-300..1e300 and (-1, 0): within 2 ulps.
+    #[test]
+    fn ln_1p_is_within_two_ulps_of_std() {
+        let mut x = 1e-300;
+        while x < 1e300 {
+            for v in [x, -x] {
+                if v <= -1.0 {
+                    continue;
+                }
+                let (a, b) = (ln_1p_one(v), v.ln_1p());
+                assert!(
+                    (a - b).abs() <= 2.0 * f64::EPSILON * b.abs(),
+                    "{v}: {a} vs {b}"
+                );
+            }
+            x *= 1.001_234_5;
+        }
+        assert_eq!(ln_1p_one(0.0), 0.0);
+        assert_eq!(ln_1p_one(1e-17), 1e-17);
+    }
+
+    /// asinh from (t, sqrt(1 + t²)) against std's asinh, within 2 ulps, odd.
+    #[test]
+    fn asinh_is_within_two_ulps_of_std() {
+        let mut t = 1e-300f64;
+        while t < 1e150 {
+            let sec = t.hypot(1.0);
+            for v in [t, -t] {
+                let (a, b) = (asinh_one(v, sec), v.asinh());
+                assert!(
+                    (a - b).abs() <= 2.0 * f64::EPSILON * b.abs(),
+                    "{v}: {a} vs {b}"
+                );
+            }
+            t *= 1.000_987_6;
+        }
+        assert_eq!(asinh_one(0.0, 1.0), 0.0);
+        assert_eq!(asinh_one(-0.0, 1.0).to_bits(), (-0.0f64).to_bits());
     }
 }
