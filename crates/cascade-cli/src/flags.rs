@@ -44,6 +44,9 @@ pub const FLAGS: &[(Param, &str)] = &[
     (Param::SampleStep, "--step"),
     (Param::Cycles, "--cycles"),
     (Param::Periods, "--periods"),
+    (Param::CatchHeight, "--catch-height"),
+    (Param::DepthOffset, "--depth-offset"),
+    (Param::SigmaAzimuth, "--sigma-azimuth"),
 ];
 
 /// The flag of `p`: from `overrides` (a command whose flag for it differs), else the

@@ -41,11 +41,15 @@ pub enum SweepFlag {
     SigmaSpeed,
     /// --sigma-angle, degrees.
     SigmaAngle,
+    /// --sigma-azimuth, degrees.
+    SigmaAzimuth,
 }
 
 /// Monte Carlo survival of a pattern under motor noise: K trials of up to N throws with
-/// random release-time, speed and angle errors; drops by reach, busy hand or collision;
-/// the survival curve beside the paper's first-order bounds.
+/// random release-time, speed, angle (elevation) and azimuth errors; drops by reach (the
+/// distance in space from the planned catch point), busy hand or collision (ball centres
+/// closer than a diameter in 3D); the survival curve beside the paper's first-order
+/// bounds. The hands are laid out in space as for `cascade pattern`.
 ///
 /// Example: cascade montecarlo --pattern 3 --beat 0.25 --dwell-ratio 0.65 --sigma-time 0.01
 /// --sigma-speed 0.03 --sigma-angle 1 --trials 10000 --throws 1000 --seed 1 --json
@@ -76,7 +80,7 @@ pub struct MonteCarloArgs {
     )]
     pub sigma_speed: f64,
 
-    /// σ of the launch angle, degrees (≥ 0).
+    /// σ of the launch angle (elevation), degrees (≥ 0).
     #[arg(
         long,
         value_name = "DEG",
@@ -84,6 +88,15 @@ pub struct MonteCarloArgs {
         allow_negative_numbers = true
     )]
     pub sigma_angle: f64,
+
+    /// σ of the launch azimuth (the throw's horizontal direction), degrees, in [0, 360].
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    pub sigma_azimuth: f64,
 
     /// Correlation of speed and angle errors, in (-1, 1).
     #[arg(
@@ -236,13 +249,15 @@ fn build(a: &MonteCarloArgs) -> Result<MonteCarlo, UserError> {
         .with_sigma_time_s(a.sigma_time)?
         .with_sigma_speed_m_s(a.sigma_speed)?
         .with_sigma_angle_deg(a.sigma_angle)?
+        .with_sigma_azimuth_deg(a.sigma_azimuth)?
         .with_speed_angle_correlation(a.speed_angle_correlation)?
         .with_distribution(distribution)?
         .with_timing_correction(a.timing_correction)?;
     let criteria = criteria
         .with_reach_radius_m(a.reach_radius)?
         .with_min_phase_fraction(a.min_phase_fraction)?;
-    let juggle = Juggle::new(ss, timing, hands, model)?;
+    let juggle = Juggle::new(ss, timing, hands, model)
+        .map_err(|e| crate::siteswap::juggle_error(e, &timing))?;
     let mut description = serde_json::Map::new();
     let top_speed = juggle
         .plans()
@@ -405,10 +420,11 @@ fn print_run(r: &Run, as_json: bool, plot: Option<&Path>) -> Result<(), UserErro
             Style::line(Color::palette(0)),
         ))
         .with_note(format!(
-            "σ_t = {} s, σ_u = {} m/s, σ_θ = {}°",
+            "σ_t = {} s, σ_u = {} m/s, σ_θ = {}°{}",
             js(&p.sigma_time_s),
             js(&p.sigma_speed_m_s),
-            js(&p.sigma_angle_deg)
+            js(&p.sigma_angle_deg),
+            azimuth_text(p)
         ));
         write_plot(path, &fig)?;
     }
@@ -424,10 +440,11 @@ fn print_run(r: &Run, as_json: bool, plot: Option<&Path>) -> Result<(), UserErro
         r.seed
     );
     outln!(
-        "noise           σ_t = {} s, σ_u = {} m/s, σ_θ = {}°, {}",
+        "noise           σ_t = {} s, σ_u = {} m/s, σ_θ = {}°{}, {}",
         js(&p.sigma_time_s),
         js(&p.sigma_speed_m_s),
         js(&p.sigma_angle_deg),
+        azimuth_text(p),
         js(&p.distribution)
     );
     let c = &r.failures_by_cause;
@@ -483,11 +500,21 @@ fn print_run(r: &Run, as_json: bool, plot: Option<&Path>) -> Result<(), UserErro
     Ok(())
 }
 
+/// ", σ_φ = X°" for a run with azimuth noise (a planar run's text is as it was).
+fn azimuth_text(p: &noise::Parameters) -> String {
+    if p.sigma_azimuth_deg == 0.0 {
+        String::new()
+    } else {
+        format!(", σ_φ = {}°", js(&p.sigma_azimuth_deg))
+    }
+}
+
 /// The flag a sweep's values are given with stands for the swept parameter.
 const VALUES: &[(Param, &str)] = &[
     (Param::SigmaTime, "--values"),
     (Param::SigmaSpeed, "--values"),
     (Param::SigmaAngle, "--values"),
+    (Param::SigmaAzimuth, "--values"),
 ];
 
 /// Runs `cascade montecarlo`.
@@ -498,6 +525,7 @@ pub fn run(a: MonteCarloArgs) -> Result<(), UserError> {
             SweepFlag::SigmaTime => Level::SigmaTime,
             SweepFlag::SigmaSpeed => Level::SigmaSpeed,
             SweepFlag::SigmaAngle => Level::SigmaAngle,
+            SweepFlag::SigmaAzimuth => Level::SigmaAzimuth,
         };
         let labels: Vec<String> = (a.values.iter().enumerate())
             .map(|(k, v)| format!("{} = {v} ({}/{}) ", level.key(), k + 1, a.values.len()))
@@ -565,7 +593,7 @@ fn print_sweep(s: &Sweep, as_json: bool, plot: Option<&Path>) -> Result<(), User
         let unit = match level {
             Level::SigmaTime => "s",
             Level::SigmaSpeed => "m/s",
-            Level::SigmaAngle => "°",
+            Level::SigmaAngle | Level::SigmaAzimuth => "°",
         };
         let mean: Vec<(f64, f64)> = points
             .iter()
@@ -594,10 +622,12 @@ fn print_sweep(s: &Sweep, as_json: bool, plot: Option<&Path>) -> Result<(), User
             Style::line(Color::palette(1)).dashed(vec![6.0, 4.0]),
         ))
         .with_note(format!("{} trials of up to {} throws", p.trials, p.throws));
-        let bound = first.map(|fo| match level {
-            Level::SigmaTime => fo.timing_s,
-            Level::SigmaSpeed => fo.speed_m_s,
-            Level::SigmaAngle => fo.angle_deg,
+        let bound = first.and_then(|fo| match level {
+            Level::SigmaTime => Some(fo.timing_s),
+            Level::SigmaSpeed => Some(fo.speed_m_s),
+            Level::SigmaAngle => Some(fo.angle_deg),
+            // the paper bounds no azimuth error
+            Level::SigmaAzimuth => None,
         });
         if let Some(x) = bound {
             if points.iter().any(|q| q.value >= x) {

@@ -99,11 +99,15 @@ pub fn run_siteswap(a: SiteswapArgs) -> Result<u8, UserError> {
 }
 
 /// Fly a siteswap: the timing with dwell, the launch of every throw (ideal and
-/// drag-corrected) from its hand's throw point to the catching hand's catch point, and
-/// a collision check of all balls in flight.
+/// drag-corrected) aimed in space from its hand's throw point to the catching hand's
+/// catch point, and a collision check of all balls in flight (the closest approach of
+/// their centres in 3D).
 ///
-/// Hands: throw points hand-separation apart (hand 0 at -w/2, hand 1 at +w/2), catches
-/// catch-offset further out. A throw of value s flies s·beat - dwell.
+/// Hands (x horizontal, y up, z depth): throw points hand-separation apart (hand 0 at
+/// x = -w/2, hand 1 at +w/2, y = 0), catches catch-offset further out and catch-height
+/// above (below, if negative); each hand's throw and catch points at its own depth z
+/// (--depth-offset; default 0, the paper's plane). A throw of value s flies
+/// s·beat - dwell.
 ///
 /// Example: cascade pattern 531 --beat 0.25 --dwell-ratio 0.5 --ball beanbag
 #[derive(Args, Debug)]
@@ -129,7 +133,7 @@ pub struct PatternArgs {
     )]
     pub periods: f64,
 
-    /// Write every ball's position to this CSV (t_s, ball, x_m, y_m, state).
+    /// Write every ball's position to this CSV (t_s, ball, x_m, y_m, z_m, state).
     #[arg(long, value_name = "OUT.csv")]
     pub trajectory: Option<PathBuf>,
 
@@ -154,21 +158,8 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
     let siteswap = ValidSiteswap::parse(&a.pattern)?;
     let (timing, hands) = a.juggle.timing_and_hands()?;
     let model = a.model.model()?;
-    let juggle = Juggle::new(siteswap, timing, hands, model).map_err(|e| match e {
-        // the flight time and distance come from the flags: say which
-        JuggleError::Design {
-            value,
-            hand,
-            source,
-        } => UserError(format!(
-            "throw {value} from hand {hand}: {source}; the flight is {value} × --beat {} s - dwell {} s long \
-             and reaches across --hand-separation plus --catch-offset: a shorter --beat, a longer dwell \
-             or weaker drag may fly it",
-            timing.beat_s(),
-            timing.dwell_s()
-        )),
-        e => e.into(),
-    })?;
+    let juggle =
+        Juggle::new(siteswap, timing, hands, model).map_err(|e| juggle_error(e, &timing))?;
     let mut report = juggle
         .report()
         .periods(a.periods)
@@ -210,21 +201,41 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
             if sh.holds { "holds" } else { "FAILS" }
         );
     }
+    let hands = &report.hands;
+    // the 3D settings are named where they differ from the paper's plane
+    let mut extra = String::new();
+    if hands.catch_height_m() != 0.0 {
+        extra += &format!(", {} m above the throws", hands.catch_height_m());
+    }
+    let planar = hands.is_planar();
+    if !planar {
+        let z = hands.depth_offset_m();
+        extra += &format!(", hands at depths {} m and {} m", z[0], z[1]);
+    }
     outln!(
-        "hands           throw points {} m apart, catches {} m further out; model {}",
-        report.hands.separation_m(),
-        report.hands.catch_offset_m(),
+        "hands           throw points {} m apart, catches {} m further out{extra}; model {}",
+        hands.separation_m(),
+        hands.catch_offset_m(),
         report.model
     );
-    outln!("throw  hand  beat  flight s  distance m  speed m/s  angle °   apex m   ideal m/s  ideal °   Δspeed %  Δangle °");
+    let azimuth_head = if planar { "" } else { "  azimuth °" };
+    outln!("throw  hand  beat  flight s  distance m  speed m/s  angle °   apex m   ideal m/s  ideal °   Δspeed %  Δangle °{azimuth_head}");
     let period = report.analysis.period;
     for p in report
         .throws
         .iter()
         .filter(|p| p.value > 0 && p.beat < period)
     {
+        let apex = p
+            .apex_height_m
+            .map_or(format!("{:>7}", "-"), |a| format!("{a:>7.4}"));
+        let azimuth = if planar {
+            String::new()
+        } else {
+            format!("  {:>9.3}", p.azimuth_deg)
+        };
         outln!(
-            "{:<6} {:>4} {:>5}  {:>8.4}  {:>10.3}  {:>9.4}  {:>7.3}  {:>7.4}  {:>9.4}  {:>7.3}  {:>+8.3}  {:>+8.4}",
+            "{:<6} {:>4} {:>5}  {:>8.4}  {:>10.3}  {:>9.4}  {:>7.3}  {apex}  {:>9.4}  {:>7.3}  {:>+8.3}  {:>+8.4}{azimuth}",
             p.label,
             p.hand,
             p.beat,
@@ -232,7 +243,6 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
             p.distance_m,
             p.speed_m_s,
             p.angle_deg,
-            p.apex_height_m,
             p.ideal_speed_m_s,
             p.ideal_angle_deg,
             p.speed_correction_percent,
@@ -242,8 +252,13 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
     let c = &report.collision;
     match c.closest {
         Some(cl) => {
+            let z = if planar {
+                String::new()
+            } else {
+                format!(", z = {} m", sig(cl.z_m, 4))
+            };
             outln!(
-                "closest         balls {} and {}: {} m apart at t = {} s, at x = {} m, y = {} m (ball radius {} m)",
+                "closest         balls {} and {}: {} m apart at t = {} s, at x = {} m, y = {} m{z} (ball radius {} m)",
                 cl.balls[0],
                 cl.balls[1],
                 sig(cl.distance_m, 4),
@@ -268,8 +283,28 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
     Ok(())
 }
 
+/// A planning failure, under the flags that set what it names: the flight time and the
+/// two points of a throw come from the timing and hand flags.
+pub fn juggle_error(e: JuggleError, timing: &Timing) -> UserError {
+    match e {
+        JuggleError::Design {
+            value,
+            hand,
+            source,
+        } => UserError(format!(
+            "throw {value} from hand {hand}: {source}; the flight is {value} × --beat {} s - dwell {} s long \
+             and goes from the hand's throw point to the catching hand's catch point (--hand-separation, \
+             --catch-offset, --catch-height, --depth-offset): a shorter --beat, a longer dwell, nearer \
+             points or weaker drag may fly it",
+            timing.beat_s(),
+            timing.dwell_s()
+        )),
+        e => e.into(),
+    }
+}
+
 /// The timing and hand flags of `pattern` and `montecarlo`.
-#[derive(Args, Debug, Clone, Copy)]
+#[derive(Args, Debug, Clone)]
 pub struct JuggleFlags {
     /// Beat b, s (> 0): time between successive throws.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
@@ -305,6 +340,30 @@ pub struct JuggleFlags {
         allow_negative_numbers = true
     )]
     pub catch_offset: f64,
+
+    /// Height of the catch points above the throw points, m (negative: below), in
+    /// [-1e6, 1e6]. Default 0: the paper's catch at release height.
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    pub catch_height: f64,
+
+    /// Depth z of each hand's throw and catch points, m, in [-10, 10]. One value Z puts
+    /// hand 0 (at -x) at z = -Z and hand 1 at z = +Z (mirrored: the layout turned half a
+    /// turn about the vertical maps each hand onto the other); two values Z0,Z1 give hand
+    /// 0's and hand 1's. Default 0: the paper's plane.
+    #[arg(
+        long,
+        value_name = "Z|Z0,Z1",
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        num_args = 1..=2,
+        action = clap::ArgAction::Set
+    )]
+    pub depth_offset: Vec<f64>,
 }
 
 impl JuggleFlags {
@@ -316,9 +375,22 @@ impl JuggleFlags {
             (None, None) => Dwell::Seconds(0.0),
         };
         let timing = Timing::new(self.beat, dwell)?;
+        let depth = match self.depth_offset[..] {
+            [] => [0.0; 2],
+            [z] => [-Param::DepthOffset.check(z)?, z],
+            [z0, z1] => [z0, z1],
+            _ => {
+                return Err(UserError(format!(
+                    "--depth-offset takes one value Z (hands at -Z and +Z) or two, Z0,Z1; got {}",
+                    self.depth_offset.len()
+                )))
+            }
+        };
         let hands = Hands::builder()
             .separation_m(self.hand_separation)
             .catch_offset_m(self.catch_offset)
+            .catch_height_m(self.catch_height)
+            .depth_offset_m(depth)
             .build()?;
         Ok((timing, hands))
     }

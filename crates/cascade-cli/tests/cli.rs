@@ -842,7 +842,7 @@ fn pattern_command() {
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.starts_with("t_s,ball,x_m,y_m,state\n"));
+    assert!(text.starts_with("t_s,ball,x_m,y_m,z_m,state\n"));
     assert!(text.contains("in_flight") && text.contains("in_hand"));
 
     for (args, msg) in [

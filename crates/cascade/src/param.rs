@@ -274,6 +274,12 @@ params! {
     ScoopDepth => "scoop depth", "m", Range::new(0.0, true, 10.0, true);
     /// Length of a simulated time window.
     Duration => "duration", "s", Range::above(0.0);
+    /// How far a hand's throw and catch points sit in front of (+z) or behind (-z) the
+    /// plane of the paper's planar pattern (z = 0): within the hands' reach, as the
+    /// separation and catch offset are.
+    DepthOffset => "depth offset", "m", Range::new(-10.0, true, 10.0, true);
+    /// Motor noise: σ of the launch azimuth (the horizontal direction of the throw).
+    SigmaAzimuth => "σ of the launch azimuth", "degrees", Range::new(0.0, true, 360.0, true);
 }
 
 /// The beat of a juggled pattern (`pattern::juggle::Timing`), narrower than

@@ -220,7 +220,7 @@ fn first_order_bounds_are_the_papers() {
     let mc = mc(&j, sigmas(0.2, 0.0, 0.0), Criteria::default(), 10, 1);
     let b = mc.first_order_bounds();
     assert_eq!(b.len(), 1);
-    let l = j.launch_of(&j.plans()[0]).unwrap();
+    let l = *j.launch_of(&j.plans()[0]).unwrap().planar();
     assert_eq!(b[0].first_order, FirstOrder::of(9.8, 0.2, &l));
     assert_eq!(b[0].bound_over_sigma[0], Some(1.0));
     assert!((b[0].single_error_exceeds[0] - 2.0 * normal_cdf(-1.0)).abs() < 1e-15);

@@ -67,7 +67,7 @@ fn launches_refly_to_their_catch_points() {
             )
             .unwrap();
             for plan in j.plans().iter().filter(|p| p.value > 0) {
-                let l: Launch = j.launch_of(plan).unwrap();
+                let l: Launch = *j.launch_of(plan).unwrap().planar();
                 let f = model.flight(&l).unwrap();
                 assert!(
                     (f.flight_time_s / plan.flight_time_s - 1.0).abs() < 1e-9,
@@ -162,7 +162,7 @@ fn pattern_3_without_dwell_equals_the_schedule() {
     .unwrap();
     let plan = &j.plans()[0];
     assert!((plan.flight_time_s - 3.0 * beat).abs() < 1e-15);
-    let launch = j.launch_of(plan).unwrap();
+    let launch = *j.launch_of(plan).unwrap().planar();
     let cascade = Cascade::new(Rhythm::from_beat(3, beat, 0.0).unwrap(), model, launch).unwrap();
     assert!((cascade.flight().range_m - 0.4).abs() < 1e-9);
     let sim = j.simulate(2.0, 0.05).unwrap().samples();
@@ -340,7 +340,7 @@ fn report_of_a_cascade() {
 /// The trajectory CSV: its header, every ball at every sample time (2 hand periods of
 /// "3" = 4 beats = 1 s, every 0.05 s: 21 times × 3 balls), numbers that read back to the
 /// simulation's own bits (shortest round-trip form), and at t = 0 a ball just thrown
-/// from hand 0's throw point (-w/2 = -0.15 m, y = 0).
+/// from hand 0's throw point (-w/2 = -0.15 m, y = 0, z = 0 in the paper's plane).
 #[test]
 fn trajectory_csv() {
     let t = Timing::new(0.25, Dwell::Ratio(0.5)).unwrap();
@@ -356,20 +356,27 @@ fn trajectory_csv() {
     r.write_trajectory_csv(&mut out).unwrap();
     let text = String::from_utf8(out).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("t_s,ball,x_m,y_m,state"));
+    assert_eq!(lines.next(), Some("t_s,ball,x_m,y_m,z_m,state"));
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let samples = r.simulation().samples();
     assert_eq!(rows.len(), 21 * 3);
     assert_eq!(samples.len(), rows.len());
     for (row, s) in rows.iter().zip(&samples) {
         let num = |i: usize| row[i].parse::<f64>().unwrap();
-        assert_eq!((num(0), num(2), num(3)), (s.t_s, s.x_m, s.y_m), "{row:?}");
+        assert_eq!(
+            (num(0), num(2), num(3), num(4)),
+            (s.t_s, s.x_m, s.y_m, s.z_m),
+            "{row:?}"
+        );
         assert_eq!(row[1].parse::<u32>().unwrap(), s.ball);
-        assert_eq!(row[4], if s.in_flight { "in_flight" } else { "in_hand" });
+        assert_eq!(row[5], if s.in_flight { "in_flight" } else { "in_hand" });
     }
     assert!(
-        rows.iter()
-            .any(|r| r[0] == "0.0" && r[2] == "-0.15" && r[3] == "0.0" && r[4] == "in_flight"),
+        rows.iter().any(|r| r[0] == "0.0"
+            && r[2] == "-0.15"
+            && r[3] == "0.0"
+            && r[4] == "0.0"
+            && r[5] == "in_flight"),
         "{text}"
     );
 }

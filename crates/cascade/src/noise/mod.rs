@@ -6,10 +6,13 @@
 //! every throw, and stop at the first failure.
 //!
 //! # Noise model ([`Noise`])
-//! Throw j of the pattern (nominal release at its beat B: t = B·b, nominal launch u0, θ
-//! from the pattern's plan) is released at t + e and launched with u0 + δu at θ + δθ:
-//! - δu = σ_u z₁, δθ = σ_θ (ρ z₁ + √(1 - ρ²) z₂): speed and angle errors with correlation
-//!   ρ; all balls thrown by one hand at one beat (a multiplex) share one release time;
+//! Throw j of the pattern (nominal release at its beat B: t = B·b, nominal launch u0,
+//! elevation θ and azimuth φ from the pattern's plan) is released at t + e and launched
+//! with u0 + δu at θ + δθ and φ + δφ:
+//! - δu = σ_u z₁, δθ = σ_θ (ρ z₁ + √(1 - ρ²) z₂): speed and elevation ("angle") errors
+//!   with correlation ρ, and δφ = σ_φ z₃, an independent azimuth error that turns the
+//!   throw's horizontal direction; all balls thrown by one hand at one beat (a multiplex)
+//!   share one release time;
 //! - the release error e = (1 - c)·e_catch + σ_t z₀, where e_catch is the catch timing
 //!   error of the ball being thrown (the latest one for a multiplex; 0 for a ball that
 //!   starts in the hand) and c is the corrected fraction. c = 1 (the default) is a
@@ -17,17 +20,22 @@
 //!   accumulate. c = 0 keeps the dwell: a ball caught late is thrown late by as much, and
 //!   errors random-walk along each ball's orbit. 1 < c < 2 over-corrects, which gives the
 //!   negative lag-one correlation of catch timing measured in jugglers;
-//! - z₀, z₁, z₂ are independent standard normals ([`Distribution::Gaussian`]), or
+//! - z₀, z₁, z₂, z₃ are independent standard normals ([`Distribution::Gaussian`]), or
 //!   Student-t with ν > 2 degrees of freedom scaled to unit variance, so σ keeps its
-//!   meaning ([`Distribution::StudentT`]; z₁ and z₂ share the χ² draw, so the pair is a
-//!   bivariate t with the same correlation).
+//!   meaning ([`Distribution::StudentT`]; z₁, z₂ and z₃ share the χ² draw, so the launch
+//!   errors are one multivariate t with the same correlation). z₃ is drawn only when
+//!   σ_φ > 0, so a run without azimuth noise draws exactly what the planar Monte Carlo
+//!   drew.
 //!
 //! # Failure rules ([`Criteria`]), each counted separately ([`Cause`])
-//! - **reach**: the ball lands (back at release height) farther than the reach radius
-//!   from the planned catch point. A throw the noise pushes out of the model's range
-//!   counts here too: u ≤ 0, θ ≤ 0 or θ ≥ 180° (thrown down), or a flight the model
-//!   cannot fly. An angle above 90° is flown mirrored (backwards), which is where such a
-//!   ball goes.
+//! - **reach**: the ball comes down to the catch height (the catching hand's catch point
+//!   relative to the throwing hand's throw point, [`Hands`](crate::pattern::juggle::Hands))
+//!   farther than the reach radius from the planned catch point, measured in space (the
+//!   miss is horizontal: x and z). A throw the noise pushes out of the model's range
+//!   counts here too: u ≤ 0, a launch level or downward to a catch not below the release
+//!   (θ ≤ 0 or θ ≥ 180° for a catch at release height), or a flight the model cannot fly
+//!   (the catch height above its apex, say). An elevation past 90° is flown mirrored
+//!   (backwards: the azimuth turned by 180°), which is where such a ball goes.
 //! - **hand busy**: the catching hand is free from its previous release to its next one
 //!   (the rethrow of this ball). With the actual (noisy) release times r_prev and r_next,
 //!   a catch at time c must satisfy c ≥ r_prev + m·V_nom and c ≤ r_next - m·D, where D is
@@ -37,9 +45,9 @@
 //!   dwell ratio 0.5 (D = V = b) a single late or early ball may be off by just under one
 //!   beat either way: the paper's timing bound abs(δt) < Δt. A tolerance of 1 ns absorbs
 //!   rounding, so the nominal pattern never fails.
-//! - **collision**: two balls in flight at the same time come closer than twice the
-//!   ball radius (see `shape.rs` for the path model and the closest-approach search:
-//!   exact without air). Pairs are checked for throws whose catches are at most 4 beats
+//! - **collision**: the centres of two balls in flight at the same time come closer in
+//!   space than twice the ball radius (see `shape.rs` for the path model and the
+//!   closest-approach search: exact without air). Pairs are checked for throws whose catches are at most 4 beats
 //!   apart in the schedule; a pair further apart can be aloft together only after release
 //!   errors of several beats, which fail the hand rule first.
 //!
@@ -128,7 +136,7 @@ use crate::param::{Param, ParamError};
 use crate::pattern::juggle::Juggle;
 use crate::stability::FirstOrder;
 use serde::{Deserialize, Serialize};
-use shape::Shape;
+use shape::{fly, Shape};
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 use thiserror::Error;
@@ -241,6 +249,12 @@ impl From<Distribution> for DistributionDoc {
 /// release errors.
 pub const DEFAULT_TIMING_CORRECTION: f64 = 1.0;
 
+/// Whether a value is 0 (or -0): the 3D settings that the planar run did not have are
+/// left out of its documents then, which keeps them byte for byte what they were.
+pub(crate) fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
 /// Per-throw motor noise, each value checked as it is set. The default is no noise
 /// (every σ 0, ρ = 0), Gaussian, c = [`DEFAULT_TIMING_CORRECTION`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -250,6 +264,10 @@ pub struct Noise {
     sigma_angle_deg: f64,
     #[serde(skip)]
     sigma_angle_rad: f64,
+    #[serde(skip_serializing_if = "is_zero")]
+    sigma_azimuth_deg: f64,
+    #[serde(skip)]
+    sigma_azimuth_rad: f64,
     speed_angle_correlation: f64,
     distribution: Distribution,
     timing_correction: f64,
@@ -262,6 +280,8 @@ impl Default for Noise {
             sigma_speed_m_s: 0.0,
             sigma_angle_deg: 0.0,
             sigma_angle_rad: 0.0,
+            sigma_azimuth_deg: 0.0,
+            sigma_azimuth_rad: 0.0,
             speed_angle_correlation: 0.0,
             distribution: Distribution::Gaussian,
             timing_correction: DEFAULT_TIMING_CORRECTION,
@@ -286,6 +306,13 @@ impl Noise {
     pub fn with_sigma_angle_deg(mut self, v: f64) -> Result<Self, ParamError> {
         self.sigma_angle_deg = Param::SigmaAngle.check(v)?;
         self.sigma_angle_rad = v.to_radians();
+        Ok(self)
+    }
+
+    /// With launch azimuth σ_φ, degrees ([`Param::SigmaAzimuth`]).
+    pub fn with_sigma_azimuth_deg(mut self, v: f64) -> Result<Self, ParamError> {
+        self.sigma_azimuth_deg = Param::SigmaAzimuth.check(v)?;
+        self.sigma_azimuth_rad = v.to_radians();
         Ok(self)
     }
 
@@ -318,6 +345,7 @@ impl Noise {
             Level::SigmaTime => self.with_sigma_time_s(v),
             Level::SigmaSpeed => self.with_sigma_speed_m_s(v),
             Level::SigmaAngle => self.with_sigma_angle_deg(v),
+            Level::SigmaAzimuth => self.with_sigma_azimuth_deg(v),
         }
     }
 
@@ -339,6 +367,16 @@ impl Noise {
     /// Launch angle σ_θ, radians.
     pub fn sigma_angle_rad(&self) -> f64 {
         self.sigma_angle_rad
+    }
+
+    /// Launch azimuth σ_φ, degrees.
+    pub fn sigma_azimuth_deg(&self) -> f64 {
+        self.sigma_azimuth_deg
+    }
+
+    /// Launch azimuth σ_φ, radians.
+    pub fn sigma_azimuth_rad(&self) -> f64 {
+        self.sigma_azimuth_rad
     }
 
     /// Correlation ρ of the speed and angle errors.
@@ -486,11 +524,15 @@ pub(crate) struct Planned {
     pub hand: u8,
     pub catch_hand: u8,
     pub flight_time_s: f64,
+    /// The nominal launch in its vertical plane.
     pub launch: Launch,
-    pub throw_x_m: f64,
-    pub catch_x_m: f64,
-    /// +1 toward +x, -1 toward -x.
-    pub dir: f64,
+    /// Its horizontal direction (cos φ, sin φ) in the (x, z) plane.
+    pub direction: [f64; 2],
+    /// The throw point and the planned catch point, m.
+    pub from_m: [f64; 3],
+    pub to_m: [f64; 3],
+    /// The catch height relative to the release, m.
+    pub catch_height_m: f64,
     pub shape: usize,
 }
 
@@ -683,11 +725,10 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
                 value: p.value,
                 source,
             };
-            let f = model.flight(&launch).map_err(err)?;
-            shapes.push(
-                Shape::new(&model, &launch, f.flight_time_s, f.range_m, f.apex_height_m)
-                    .map_err(err)?,
-            );
+            let planar = *launch.planar();
+            let h = p.to_m[1] - p.from_m[1];
+            let f = fly(&model, &planar, h).map_err(err)?;
+            shapes.push(Shape::new(&model, &planar, h, &f).map_err(err)?);
             planned.push(Planned {
                 label: p.label.clone(),
                 value: p.value,
@@ -695,10 +736,11 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
                 hand: p.hand,
                 catch_hand: p.catch_hand,
                 flight_time_s: p.flight_time_s,
-                launch,
-                throw_x_m: hands.throw_x(p.hand),
-                catch_x_m: hands.catch_x(p.catch_hand),
-                dir: if p.distance_m < 0.0 { -1.0 } else { 1.0 },
+                launch: planar,
+                direction: launch.direction(),
+                from_m: p.from_m,
+                to_m: p.to_m,
+                catch_height_m: h,
                 shape: shapes.len() - 1,
             });
         }
@@ -731,7 +773,9 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
         let parameters = Parameters {
             ball_radius_m,
             beat_s: timing.beat_s(),
+            catch_height_m: hands.catch_height_m(),
             catch_offset_m: hands.catch_offset_m(),
+            depth_offset_m: hands.depth_offset_m(),
             distribution: noise.distribution,
             dwell_ratio: timing.dwell_ratio(),
             dwell_s: timing.dwell_s(),
@@ -742,6 +786,7 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
             reach_radius_m: criteria.reach_radius_m,
             seed: b.seed,
             sigma_angle_deg: noise.sigma_angle_deg,
+            sigma_azimuth_deg: noise.sigma_azimuth_deg,
             sigma_speed_m_s: noise.sigma_speed_m_s,
             sigma_time_s: noise.sigma_time_s,
             speed_angle_correlation: noise.speed_angle_correlation,
@@ -833,6 +878,7 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
         p.sigma_time_s = noise.sigma_time_s;
         p.sigma_speed_m_s = noise.sigma_speed_m_s;
         p.sigma_angle_deg = noise.sigma_angle_deg;
+        p.sigma_azimuth_deg = noise.sigma_azimuth_deg;
         p.speed_angle_correlation = noise.speed_angle_correlation;
         p.distribution = noise.distribution;
         p.timing_correction = noise.timing_correction;

@@ -16,7 +16,7 @@ pub struct Run {
     pub failures_by_cause: Causes,
     /// The paper's first-order bounds for each distinct planned throw.
     pub first_order_bounds: Vec<ThrowBounds>,
-    /// Landing error of every flown throw (landing x - planned catch x), m.
+    /// Landing error of every flown throw along x (landing x - planned catch x), m.
     pub landing_error_m: ErrorSummary,
     /// Mean throws completed per trial, a survivor counting N.
     pub mean_throws_to_failure: Option<f64>,
@@ -79,6 +79,9 @@ pub enum Level {
     /// σ of the launch angle, degrees.
     #[serde(rename = "sigma_angle_deg")]
     SigmaAngle,
+    /// σ of the launch azimuth, degrees.
+    #[serde(rename = "sigma_azimuth_deg")]
+    SigmaAzimuth,
 }
 
 impl Level {
@@ -88,6 +91,7 @@ impl Level {
             Level::SigmaTime => Param::SigmaTime,
             Level::SigmaSpeed => Param::SigmaSpeed,
             Level::SigmaAngle => Param::SigmaAngle,
+            Level::SigmaAzimuth => Param::SigmaAzimuth,
         }
     }
 
@@ -97,6 +101,7 @@ impl Level {
             Level::SigmaTime => "sigma_time_s",
             Level::SigmaSpeed => "sigma_speed_m_s",
             Level::SigmaAngle => "sigma_angle_deg",
+            Level::SigmaAzimuth => "sigma_azimuth_deg",
         }
     }
 }

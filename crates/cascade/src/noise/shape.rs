@@ -1,27 +1,66 @@
-//! Where a perturbed ball is during its flight, cheaply, and the closest approach of two.
+//! Where a perturbed ball is during its flight, cheaply, and the closest approach of two,
+//! in space.
 //!
-//! Shape. Each planned throw's nominal flight is sampled once (64 intervals, positions and
-//! velocities from the model) and normalized: X(s) = x(sF)/R, Y(s) = y(sF)/H for
-//! s ∈ \[0, 1\] (R the range, H the apex height, F the flight time). A perturbed throw with
-//! flight time F', range R' and apex height H' (from the model's flight summary) is placed
-//! at x = x0 ± R'·X(s), y = H'·Y(s), s = τ/F'. Without air this is exact (X = s,
-//! Y = 4s(1 - s) for every launch); with drag it keeps the true landing point, landing time
-//! and apex height and errs only in the small change of the path's shape, which is second
-//! order (drag × perturbation).
+//! Shape. Each planned throw's nominal flight is sampled once in its vertical plane (64
+//! intervals, positions and velocities from the model) and normalized: X(s) = x(sF)/R,
+//! Y(s) = (y(sF) - h s)/S for s ∈ \[0, 1\] (R the horizontal distance, h the catch height
+//! relative to the release, F the flight time, S the height scale: the apex height H for a
+//! catch at release height, g F²/8 otherwise). A perturbed throw with flight time F',
+//! horizontal distance R', horizontal direction d' and scale S' (from the model's flight
+//! summary) is placed at p = p0 + R'·X(s)·d' horizontally and y = h s + S'·Y(s), s = τ/F'.
+//! Without air this is exact (X = s, Y = 4s(1 - s) for every launch and catch height:
+//! y - h s = (g F²/2) s (1 - s)); with drag it keeps the true landing point and landing
+//! time (and the apex height for a catch at release height) and errs only in the small
+//! change of the path's shape, which is second order (drag × perturbation).
 //!
 //! Closest approach. Without air the relative motion of two balls is uniform (the same g
-//! acts on both), so their distance has a single minimum over the common flight time.
-//! The distance is sampled at 5 points of the common interval, and the bracket around the
-//! smallest sample is narrowed by golden section until either a point closer than the
-//! contact distance is found (a collision), or the bracket is so short that even at the
-//! largest relative speed (the sum of the launch speeds, which bound the speeds in flight)
-//! the distance cannot fall below contact inside it (no collision), or it is 1 µs wide.
-//! Exact for the ideal model's single minimum; with drag it assumes the distance still has
-//! one minimum per common interval.
+//! acts on both), so the distance of their centres in space has a single minimum over
+//! the common flight time. The distance is sampled at 5 points of the common interval,
+//! and the bracket around the smallest sample is narrowed by golden section until either
+//! a point closer than the contact distance is found (a collision), or the bracket is so
+//! short that even at the largest relative speed (the sum of the launch speeds, which
+//! bound the speeds in flight) the distance cannot fall below contact inside it (no
+//! collision), or it is 1 µs wide. Exact for the ideal model's single minimum; with drag
+//! it assumes the distance still has one minimum per common interval.
 
-use crate::flight::{FlightModel, Launch};
+use crate::flight::{Catch, FlightError, FlightModel, Launch};
 
 const INTERVALS: usize = 64;
+
+/// A planar flight to a catch height, as the Monte Carlo needs it: flight time,
+/// horizontal distance and the height scale S of the path's shape.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Fly {
+    pub flight_time_s: f64,
+    pub distance_m: f64,
+    pub scale_m: f64,
+}
+
+/// Flies `launch` (in its vertical plane, still air) to `catch_height_m`: the paper's
+/// flight ([`FlightModel::flight`], exactly as the planar Monte Carlo always flew it) for
+/// a catch at release height, [`FlightModel::flight_to`] otherwise.
+#[inline]
+pub(crate) fn fly<M: FlightModel>(
+    model: &M,
+    launch: &Launch,
+    catch_height_m: f64,
+) -> Result<Fly, FlightError> {
+    if catch_height_m == 0.0 && launch.vy_m_s() > 0.0 {
+        let f = model.flight(launch)?;
+        return Ok(Fly {
+            flight_time_s: f.flight_time_s,
+            distance_m: f.range_m,
+            scale_m: f.apex_height_m,
+        });
+    }
+    let f = model.flight_to(launch, Catch::at(catch_height_m))?;
+    let t = f.flight_time_s;
+    Ok(Fly {
+        flight_time_s: t,
+        distance_m: f.distance_m,
+        scale_m: 0.125 * model.gravity_m_s2() * t * t,
+    })
+}
 
 /// A normalized nominal flight path, for cubic Hermite interpolation in s.
 #[derive(Clone, Debug)]
@@ -34,21 +73,21 @@ impl Shape {
     pub(crate) fn new<M: FlightModel>(
         model: &M,
         launch: &Launch,
-        flight_time_s: f64,
-        range_m: f64,
-        apex_m: f64,
-    ) -> Result<Self, crate::flight::FlightError> {
+        catch_height_m: f64,
+        f: &Fly,
+    ) -> Result<Self, FlightError> {
+        let (t, r, sc, h) = (f.flight_time_s, f.distance_m, f.scale_m, catch_height_m);
         let mut nodes = Vec::with_capacity(INTERVALS + 1);
-        let vertical = range_m.abs() < 1e-9;
+        let vertical = r.abs() < 1e-9;
         for i in 0..=INTERVALS {
             let s = i as f64 / INTERVALS as f64;
-            let st = model.state(launch, s * flight_time_s)?;
+            let st = model.state(launch, s * t)?;
             let (x, dx) = if vertical {
                 (s, 1.0)
             } else {
-                (st.x_m / range_m, st.vx_m_s * flight_time_s / range_m)
+                (st.x_m / r, st.vx_m_s * t / r)
             };
-            nodes.push([x, dx, st.y_m / apex_m, st.vy_m_s * flight_time_s / apex_m]);
+            nodes.push([x, dx, (st.y_m - h * s) / sc, (st.vy_m_s * t - h) / sc]);
         }
         Ok(Self { nodes })
     }
@@ -82,23 +121,38 @@ pub(crate) struct Aloft {
     pub shape: usize,
     pub start_s: f64,
     pub end_s: f64,
-    pub x0_m: f64,
-    /// Signed range, m.
-    pub range_m: f64,
-    pub apex_m: f64,
+    /// The release point, m.
+    pub p0_m: [f64; 3],
+    /// The horizontal displacement from release to catch, (x, z), m.
+    pub reach_m: [f64; 2],
+    /// The catch height relative to the release, m.
+    pub catch_height_m: f64,
+    /// The height scale S of the path, m.
+    pub scale_m: f64,
     pub speed_m_s: f64,
 }
 
 impl Aloft {
     #[inline]
-    fn position(&self, shapes: &[Shape], t: f64) -> (f64, f64) {
+    fn position(&self, shapes: &[Shape], t: f64) -> [f64; 3] {
         let s = (t - self.start_s) / (self.end_s - self.start_s);
         let (x, y) = shapes[self.shape].at(s);
-        (self.x0_m + self.range_m * x, self.apex_m * y)
+        [
+            self.p0_m[0] + self.reach_m[0] * x,
+            self.catch_height_m * s + self.scale_m * y,
+            self.p0_m[2] + self.reach_m[1] * x,
+        ]
+    }
+
+    /// The span of coordinate `k` (0: x, 2: z) between release and catch.
+    #[inline]
+    fn span(&self, k: usize) -> (f64, f64) {
+        let (p, q) = (self.p0_m[k], self.p0_m[k] + self.reach_m[k / 2]);
+        (p.min(q), p.max(q))
     }
 }
 
-/// Whether two balls in flight come closer than `contact_m` (centre to centre).
+/// Whether two balls in flight come closer than `contact_m` (centre to centre, in space).
 ///
 /// (`#[inline]`: the trial loop is generic over the flight model, so it is compiled in the
 /// caller's crate, where this search had become a call with the path lookups outlined:
@@ -109,18 +163,18 @@ pub(crate) fn collide(shapes: &[Shape], a: &Aloft, b: &Aloft, contact_m: f64) ->
     if hi <= lo {
         return false;
     }
-    // boxes first: x spans and heights
-    let span = |f: &Aloft| {
-        let (p, q) = (f.x0_m, f.x0_m + f.range_m);
-        (p.min(q), p.max(q))
-    };
-    let ((a0, a1), (b0, b1)) = (span(a), span(b));
-    if a0 > b1 + contact_m || b0 > a1 + contact_m {
-        return false;
+    // boxes first: the x and z spans (the paths stay between their ends horizontally)
+    for k in [0, 2] {
+        let ((a0, a1), (b0, b1)) = (a.span(k), b.span(k));
+        if a0 > b1 + contact_m || b0 > a1 + contact_m {
+            return false;
+        }
     }
     let d2 = |t: f64| {
         let (p, q) = (a.position(shapes, t), b.position(shapes, t));
-        (p.0 - q.0) * (p.0 - q.0) + (p.1 - q.1) * (p.1 - q.1)
+        (p[0] - q[0]) * (p[0] - q[0])
+            + (p[1] - q[1]) * (p[1] - q[1])
+            + (p[2] - q[2]) * (p[2] - q[2])
     };
     let c2 = contact_m * contact_m;
     let vmax = a.speed_m_s + b.speed_m_s;

@@ -13,7 +13,10 @@
 //!
 //! Keys are in alphabetical order at every level (the struct fields are declared in that
 //! order), which is the layout of the documents written before the library owned them,
-//! so old shard files still merge.
+//! so old shard files still merge. The parameters of the 3D pattern and noise (catch
+//! height, depth offsets, azimuth σ) are left out where they are 0, and read as 0 where
+//! they are absent: a planar run's document is the one it has always been, byte for byte,
+//! and a 3D run's differs from it.
 //!
 //! [`merge`] accepts a set of shards only if they come from one run (the same parameters
 //! and bounds, the same N), no slice is given twice or overlaps another, together they
@@ -48,8 +51,15 @@ pub struct Parameters {
     pub ball_radius_m: f64,
     /// The beat b, s.
     pub beat_s: f64,
+    /// Height of the catch points above the throw points, m (left out of the document
+    /// when 0, as in every planar run).
+    #[serde(default, skip_serializing_if = "super::is_zero")]
+    pub catch_height_m: f64,
     /// How far outside its throw point a hand catches, m.
     pub catch_offset_m: f64,
+    /// Depth z of hand 0's and hand 1's points, m (left out when both are 0).
+    #[serde(default, skip_serializing_if = "in_plane")]
+    pub depth_offset_m: [f64; 2],
     /// The distribution of the unit errors.
     pub distribution: Distribution,
     /// Dwell ratio D/(D + V).
@@ -71,6 +81,9 @@ pub struct Parameters {
     pub seed: u64,
     /// σ of the launch angle, degrees.
     pub sigma_angle_deg: f64,
+    /// σ of the launch azimuth, degrees (left out when 0).
+    #[serde(default, skip_serializing_if = "super::is_zero")]
+    pub sigma_azimuth_deg: f64,
     /// σ of the launch speed, m/s.
     pub sigma_speed_m_s: f64,
     /// σ of the release time, s.
@@ -85,6 +98,11 @@ pub struct Parameters {
     pub trials: u64,
     /// Vacant time V, s.
     pub vacant_s: f64,
+}
+
+/// Whether both depths are 0: the paper's plane.
+fn in_plane(z: &[f64; 2]) -> bool {
+    z.iter().all(super::is_zero)
 }
 
 /// The paper's first-order bounds (§4.2) for one planned throw of the pattern, beside

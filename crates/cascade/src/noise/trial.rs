@@ -2,7 +2,7 @@
 //! (the rules are in the module doc of `noise`).
 
 use super::rng::Rng;
-use super::shape::{collide, Aloft};
+use super::shape::{collide, fly, Aloft};
 use super::{Cause, Distribution, MonteCarlo, Totals};
 use crate::flight::{FlightModel, Launch};
 use std::collections::VecDeque;
@@ -32,6 +32,43 @@ struct Incoming {
     catch_s: f64,
     nominal_catch_s: f64,
     error_s: f64,
+}
+
+/// The planar launch of speed `u` at elevation `th` (rad, any value), and +1, or -1 for a
+/// launch past the vertical, which flies backwards (mirrored: elevation π - θ); None when
+/// it cannot be caught at `catch_height_m`: u ≤ 0, or a launch level or downward to a
+/// catch not below the release (as a flight to it would say), or out of the model's range.
+#[inline]
+fn perturbed(u: f64, th: f64, catch_height_m: f64) -> Option<(Launch, f64)> {
+    if !(u > 0.0 && th.is_finite()) {
+        return None;
+    }
+    // θ in (-π, π] (exactly θ when it is already), then mirrored into [-π/2, π/2]
+    let th = if th > -PI && th <= PI {
+        th
+    } else {
+        th - 2.0 * PI * (th / (2.0 * PI)).round()
+    };
+    let (th, dir) = if th > FRAC_PI_2 {
+        (PI - th, -1.0)
+    } else if th < -FRAC_PI_2 {
+        (-PI - th, -1.0)
+    } else {
+        (th, 1.0)
+    };
+    if th <= 0.0 && catch_height_m >= 0.0 {
+        return None;
+    }
+    // the planar Monte Carlo's launch (bit for bit; at or above the release it refuses
+    // what it always refused), and below it any elevation
+    let l = Launch::new(u, th).or_else(|e| {
+        if catch_height_m >= 0.0 {
+            return Err(e);
+        }
+        let (s, c) = th.sin_cos();
+        Launch::from_velocity(u * c, u * s)
+    });
+    l.ok().map(|l| (l, dir))
 }
 
 struct Failure {
@@ -123,41 +160,55 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
                         stop_beat = stop_beat.min(beat + max_v);
                     }
                     let p = &self.planned[ti];
-                    let (mut du, mut dth) = (0.0, 0.0);
-                    if noise.sigma_speed_m_s > 0.0 || noise.sigma_angle_rad > 0.0 {
+                    let (mut du, mut dth, mut dph) = (0.0, 0.0, 0.0);
+                    if noise.sigma_speed_m_s > 0.0
+                        || noise.sigma_angle_rad > 0.0
+                        || noise.sigma_azimuth_rad > 0.0
+                    {
                         let (z1, z2) = (rng.normal(), rng.normal());
+                        // drawn only with azimuth noise, so that the planar runs keep
+                        // their streams
+                        let z3 = if noise.sigma_azimuth_rad > 0.0 {
+                            rng.normal()
+                        } else {
+                            0.0
+                        };
                         let s = nu.map_or(1.0, |nu| rng.t_scale(nu));
                         let rho = noise.speed_angle_correlation;
                         du = noise.sigma_speed_m_s * s * z1;
                         dth =
                             noise.sigma_angle_rad * s * (rho * z1 + (1.0 - rho * rho).sqrt() * z2);
+                        dph = noise.sigma_azimuth_rad * s * z3;
                     }
                     let u = p.launch.speed_m_s() + du;
-                    let th = p.launch.angle_rad() + dth;
-                    if !(u > 0.0 && th > 0.0 && th < PI) {
+                    let Some((l, dir)) = perturbed(u, p.launch.angle_rad() + dth, p.catch_height_m)
+                    else {
                         on_fail(&mut fail, &mut stop_beat, j, Cause::Reach, beat);
                         continue;
+                    };
+                    // the horizontal direction turned by the azimuth error, and reversed
+                    // for a launch past the vertical
+                    let mut dir = [dir * p.direction[0], dir * p.direction[1]];
+                    if dph != 0.0 {
+                        let (s, c) = dph.sin_cos();
+                        dir = [dir[0] * c - dir[1] * s, dir[0] * s + dir[1] * c];
                     }
-                    // past the vertical the ball flies backwards: mirror the launch
-                    let (th, dir) = if th > FRAC_PI_2 {
-                        (PI - th, -p.dir)
-                    } else {
-                        (th, p.dir)
-                    };
-                    let flight = Launch::new(u, th).and_then(|l| self.model.flight(&l));
-                    let Ok(f) = flight else {
+                    let Ok(f) = fly(&self.model, &l, p.catch_height_m) else {
                         on_fail(&mut fail, &mut stop_beat, j, Cause::Reach, beat);
                         continue;
                     };
-                    let land_x = p.throw_x_m + dir * f.range_m;
-                    let x_err = land_x - p.catch_x_m;
+                    let reach_m = [dir[0] * f.distance_m, dir[1] * f.distance_m];
+                    // the landing point is at the catch height: its miss is horizontal
+                    let x_err = p.from_m[0] + reach_m[0] - p.to_m[0];
+                    let z_err = p.from_m[2] + reach_m[1] - p.to_m[2];
                     let catch_s = release + f.flight_time_s;
                     let nominal_catch_s = nominal + p.flight_time_s;
                     let t_err = catch_s - nominal_catch_s;
                     if totals.is_some() {
                         stats.push_back((j, beat, t_err, x_err));
                     }
-                    if x_err.abs() > reach || x_err.is_nan() {
+                    let miss = x_err.hypot(z_err);
+                    if miss > reach || miss.is_nan() {
                         on_fail(&mut fail, &mut stop_beat, j, Cause::Reach, beat);
                         continue;
                     }
@@ -168,9 +219,10 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
                         shape: p.shape,
                         start_s: release,
                         end_s: catch_s,
-                        x0_m: p.throw_x_m,
-                        range_m: dir * f.range_m,
-                        apex_m: f.apex_height_m,
+                        p0_m: p.from_m,
+                        reach_m,
+                        catch_height_m: p.catch_height_m,
+                        scale_m: f.scale_m,
                         speed_m_s: u,
                     };
                     if aloft

@@ -1,5 +1,5 @@
-//! A siteswap juggled for real: timing with dwell, two hands in space, the launch of
-//! every throw (ideal and drag-corrected), every ball's path, and collisions.
+//! A siteswap juggled for real: timing with dwell, hands in space, the launch of every
+//! throw aimed in 3D (ideal and drag-corrected), every ball's path, and collisions.
 //!
 //! Timing (Shannon's juggling theorem). With beat b, dwell D (time a ball rests in a
 //! hand) and vacant time V (a hand empty), two hands each throw every 2 beats, so
@@ -8,14 +8,19 @@
 //! (N b)·2 = (2b)·N. The dwell ratio r = D/(D + V) gives D = 2 r b (Juggling Lab's
 //! default dwell of 1.3 beats is r = 0.65; measured ratios lie between about 0.5 and 0.8).
 //!
-//! Space. Hand 0 throws from x = -w/2 and hand 1 from x = +w/2 (w, the hand separation,
-//! default 0.3 m); each catches `catch_offset` (default 0.1 m) further out, as in a real
-//! cascade: throws are made inside, catches outside. Every throw is launched from its
-//! hand's throw point at release height (y = 0) and must arrive at the catching hand's
-//! catch point, at the same height, after its flight time F: the launch is designed for
-//! that (time and distance), with the chosen flight model (`crate::design`). In the hand
-//! the ball moves from the catch point to the throw point along a smooth scoop below
-//! release height.
+//! Space (axes of [`crate::flight::space`]: x horizontal, y up, z depth). A [`Hands`]
+//! layout is a list of [`Hand`]s, each with a throw point and a catch point and the
+//! juggler it belongs to; the siteswap's hand i is the layout's hand i. The builder makes
+//! one juggler's two hands: hand 0 throws from x = -w/2 and hand 1 from x = +w/2 (w, the
+//! hand separation, default 0.3 m), each catches `catch_offset` (default 0.1 m) further
+//! out, as in a real cascade: throws are made inside, catches outside. The catch points
+//! are `catch_height` above the throw points (any sign; default 0, the paper's catch at
+//! release height), and each hand's two points sit at its own depth z (default 0: the
+//! paper's planar pattern). Every throw is aimed from its hand's throw point to the
+//! catching hand's catch point, to arrive after its flight time F
+//! ([`Space::aim`](crate::flight::Space::aim), with the chosen flight model, and without
+//! air for comparison). In the hand the ball moves from the catch point to the throw
+//! point along a smooth scoop, `scoop_depth` below the straight line between them.
 //!
 //! Every input is validated once, where it is made: [`Timing::new`] and
 //! [`Hands::builder`] return [`ParamError`]s naming the parameter, and [`Juggle::new`]
@@ -37,10 +42,22 @@
 //! // catch point (+0.3 m); without drag v0x = 0.5 m / 0.5 s and v0y = g·T/2
 //! let plan = &juggle.plans()[0];
 //! assert_eq!((plan.hand, plan.catch_hand), (0, 1));
+//! assert_eq!((plan.from_m, plan.to_m), ([-0.2, 0.0, 0.0], [0.3, 0.0, 0.0]));
 //! assert!((plan.flight_time_s - 0.5).abs() < 1e-15);
 //! assert!((plan.distance_m - 0.5).abs() < 1e-15);
-//! let launch = juggle.launch_of(plan).unwrap();
-//! assert!((launch.vx_m_s() - 1.0).abs() < 1e-12 && (launch.vy_m_s() - 9.81 / 4.0).abs() < 1e-12);
+//! let v = plan.launch_velocity_m_s;
+//! assert!((v[0] - 1.0).abs() < 1e-12 && (v[1] - 9.81 / 4.0).abs() < 1e-12 && v[2] == 0.0);
+//! // hands at different depths (z = ∓0.05 m) and catches 0.1 m below the throws: the
+//! // 3 now also flies 0.1 m in depth and aims 0.1 m lower, v0y = g·T/2 - 0.1 m / T
+//! let hands = Hands::builder()
+//!     .separation_m(0.4)
+//!     .depth_offset_m([-0.05, 0.05])
+//!     .catch_height_m(-0.1)
+//!     .build()
+//!     .unwrap();
+//! let juggle = Juggle::new(ValidSiteswap::parse("3").unwrap(), timing, hands, model).unwrap();
+//! let v = juggle.plans()[0].launch_velocity_m_s;
+//! assert!((v[1] - (9.81 / 4.0 - 0.2)).abs() < 1e-12 && (v[2] - 0.2).abs() < 1e-12);
 //! // bad values are parameter errors
 //! assert!(Timing::new(0.25, Dwell::Ratio(1.0)).is_err());
 //! assert!(Hands::builder().catch_offset_m(-0.1).build().is_err());
@@ -48,7 +65,7 @@
 
 use super::siteswap::ValidSiteswap;
 use crate::design::{launch_for_time_and_distance, DesignError};
-use crate::flight::{FlightModel, Ideal, Launch, Model};
+use crate::flight::{FlightError, FlightModel, Ideal, Launch3, Model, Space, Vec3};
 use crate::param::{Param, ParamError, Range, PATTERN_BEAT, PATTERN_MIN_FLIGHT_S};
 use serde::Serialize;
 use std::io::Write;
@@ -197,23 +214,37 @@ impl Timing {
     }
 }
 
-/// Where the hands are; made by [`Hands::builder`] (or [`Hands::default`]), so every
-/// length is finite and ≥ 0. Fields are in alphabetical order, the order of the JSON keys.
+/// One hand in space: where it throws from, where it catches, and whose hand it is.
+/// Fields are in alphabetical order, the order of the JSON keys.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Hand {
+    /// Where the hand catches, m.
+    pub catch_m: Vec3,
+    /// The juggler the hand belongs to (0: the builder makes one juggler's hands).
+    pub juggler: u32,
+    /// Where the hand throws from, m.
+    pub throw_m: Vec3,
+}
+
+/// Where the hands are: the list of [`Hand`]s (the siteswap's hand i is the list's
+/// hand i) and the values it was built from. Made by [`Hands::builder`] (or
+/// [`Hands::default`]), so every value is in its parameter's range. Fields are in
+/// alphabetical order, the order of the JSON keys.
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Hands {
+    catch_height_m: f64,
     catch_offset_m: f64,
+    depth_offset_m: [f64; 2],
+    hands: Vec<Hand>,
     scoop_depth_m: f64,
     separation_m: f64,
 }
 
 impl Default for Hands {
-    /// Throw points 0.3 m apart, catches 0.1 m further out, a 0.05 m scoop.
+    /// The paper's plane: throw points 0.3 m apart, catches 0.1 m further out at release
+    /// height, both hands at depth 0, a 0.05 m scoop.
     fn default() -> Self {
-        Self {
-            separation_m: Self::DEFAULT_SEPARATION_M,
-            catch_offset_m: Self::DEFAULT_CATCH_OFFSET_M,
-            scoop_depth_m: Self::DEFAULT_SCOOP_DEPTH_M,
-        }
+        HandsBuilder::default().layout()
     }
 }
 
@@ -226,7 +257,8 @@ impl Hands {
     pub const DEFAULT_SCOOP_DEPTH_M: f64 = 0.05;
 
     /// A builder starting from the defaults ([`Hands::DEFAULT_SEPARATION_M`],
-    /// [`Hands::DEFAULT_CATCH_OFFSET_M`], [`Hands::DEFAULT_SCOOP_DEPTH_M`]).
+    /// [`Hands::DEFAULT_CATCH_OFFSET_M`], [`Hands::DEFAULT_SCOOP_DEPTH_M`], catch height
+    /// and depth offsets 0).
     pub fn builder() -> HandsBuilder {
         HandsBuilder::default()
     }
@@ -241,27 +273,41 @@ impl Hands {
         self.catch_offset_m
     }
 
+    /// Height of the catch points above the throw points, m (negative: below).
+    pub fn catch_height_m(&self) -> f64 {
+        self.catch_height_m
+    }
+
+    /// Depth z of hand 0's and hand 1's points, m.
+    pub fn depth_offset_m(&self) -> [f64; 2] {
+        self.depth_offset_m
+    }
+
     /// Depth of the scoop the hand carries a ball through, m.
     pub fn scoop_depth_m(&self) -> f64 {
         self.scoop_depth_m
     }
 
-    /// Throw point of a hand, m.
-    pub fn throw_x(&self, hand: u8) -> f64 {
-        if hand == 0 {
-            -0.5 * self.separation_m
-        } else {
-            0.5 * self.separation_m
-        }
+    /// Every hand, in the siteswap's order.
+    pub fn hands(&self) -> &[Hand] {
+        &self.hands
     }
 
-    /// Catch point of a hand, m.
-    pub fn catch_x(&self, hand: u8) -> f64 {
-        if hand == 0 {
-            -0.5 * self.separation_m - self.catch_offset_m
-        } else {
-            0.5 * self.separation_m + self.catch_offset_m
-        }
+    /// Whether every point lies in the plane z = 0 (the paper's planar pattern).
+    pub fn is_planar(&self) -> bool {
+        self.hands
+            .iter()
+            .all(|h| h.throw_m[2] == 0.0 && h.catch_m[2] == 0.0)
+    }
+
+    /// Throw point of hand `hand` of the siteswap, m.
+    pub fn throw_point(&self, hand: u8) -> Vec3 {
+        self.hands[hand as usize].throw_m
+    }
+
+    /// Catch point of hand `hand` of the siteswap, m.
+    pub fn catch_point(&self, hand: u8) -> Vec3 {
+        self.hands[hand as usize].catch_m
     }
 }
 
@@ -271,47 +317,88 @@ impl Hands {
 pub struct HandsBuilder {
     separation_m: f64,
     catch_offset_m: f64,
+    catch_height_m: f64,
+    depth_offset_m: [f64; 2],
     scoop_depth_m: f64,
 }
 
 impl Default for HandsBuilder {
     fn default() -> Self {
-        let h = Hands::default();
         Self {
-            separation_m: h.separation_m,
-            catch_offset_m: h.catch_offset_m,
-            scoop_depth_m: h.scoop_depth_m,
+            separation_m: Hands::DEFAULT_SEPARATION_M,
+            catch_offset_m: Hands::DEFAULT_CATCH_OFFSET_M,
+            catch_height_m: 0.0,
+            depth_offset_m: [0.0; 2],
+            scoop_depth_m: Hands::DEFAULT_SCOOP_DEPTH_M,
         }
     }
 }
 
 impl HandsBuilder {
-    /// Distance between the two throw points, m (≥ 0; default 0.3).
+    /// Distance between the two throw points, m (in [0, 10]; default 0.3).
     pub fn separation_m(mut self, m: f64) -> Self {
         self.separation_m = m;
         self
     }
 
-    /// How far outside its throw point each hand catches, m (≥ 0; default 0.1).
+    /// How far outside its throw point each hand catches, m (in [0, 10]; default 0.1).
     pub fn catch_offset_m(mut self, m: f64) -> Self {
         self.catch_offset_m = m;
         self
     }
 
-    /// Depth of the scoop the hand carries a ball through, m (≥ 0; default 0.05).
+    /// Height of each catch point above its hand's throw point, m (any sign,
+    /// [`Param::CatchHeight`]; default 0).
+    pub fn catch_height_m(mut self, m: f64) -> Self {
+        self.catch_height_m = m;
+        self
+    }
+
+    /// Depth z of hand 0's and of hand 1's throw and catch points, m (each in
+    /// [`Param::DepthOffset`]'s range; default 0, 0).
+    pub fn depth_offset_m(mut self, z: [f64; 2]) -> Self {
+        self.depth_offset_m = z;
+        self
+    }
+
+    /// Depth of the scoop the hand carries a ball through, m (in [0, 10]; default 0.05).
     pub fn scoop_depth_m(mut self, m: f64) -> Self {
         self.scoop_depth_m = m;
         self
     }
 
     /// The hands, or the first value out of range ([`Param::HandSeparation`],
-    /// [`Param::CatchOffset`], [`Param::ScoopDepth`]).
+    /// [`Param::CatchOffset`], [`Param::CatchHeight`], [`Param::DepthOffset`],
+    /// [`Param::ScoopDepth`]).
     pub fn build(self) -> Result<Hands, ParamError> {
-        Ok(Hands {
-            separation_m: Param::HandSeparation.check(self.separation_m)?,
-            catch_offset_m: Param::CatchOffset.check(self.catch_offset_m)?,
-            scoop_depth_m: Param::ScoopDepth.check(self.scoop_depth_m)?,
-        })
+        Param::HandSeparation.check(self.separation_m)?;
+        Param::CatchOffset.check(self.catch_offset_m)?;
+        Param::CatchHeight.check(self.catch_height_m)?;
+        for z in self.depth_offset_m {
+            Param::DepthOffset.check(z)?;
+        }
+        Param::ScoopDepth.check(self.scoop_depth_m)?;
+        Ok(self.layout())
+    }
+
+    /// One juggler's two hands from the values (unchecked).
+    fn layout(self) -> Hands {
+        let (w, c) = (0.5 * self.separation_m, self.catch_offset_m);
+        // -0 depths become +0, so that the plane is one value
+        let depth = self.depth_offset_m.map(|z| z + 0.0);
+        let hand = |x: f64, catch_x: f64, z: f64| Hand {
+            catch_m: [catch_x, self.catch_height_m, z],
+            juggler: 0,
+            throw_m: [x, 0.0, z],
+        };
+        Hands {
+            catch_height_m: self.catch_height_m,
+            catch_offset_m: self.catch_offset_m,
+            depth_offset_m: depth,
+            hands: vec![hand(-w, -w - c, depth[0]), hand(w, w + c, depth[1])],
+            scoop_depth_m: self.scoop_depth_m,
+            separation_m: self.separation_m,
+        }
     }
 }
 
@@ -319,38 +406,178 @@ impl HandsBuilder {
 /// of the JSON keys.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ThrowPlan {
-    /// Angle correction for drag, degrees.
+    /// Elevation correction for drag, degrees.
     pub angle_correction_deg: f64,
-    /// Launch angle above the horizontal, degrees.
+    /// Launch elevation above the horizontal, degrees (negative: thrown downward).
     pub angle_deg: f64,
-    /// Apex height above release, m.
-    pub apex_height_m: f64,
+    /// Apex height above release, m; `None` (JSON `null`) for a throw that starts level
+    /// or downward.
+    pub apex_height_m: Option<f64>,
+    /// The apex in space, m; `None` where there is none (and for a 0).
+    pub apex_m: Option<Vec3>,
+    /// Launch azimuth in the horizontal plane, from +x toward +z, degrees in [0, 360).
+    pub azimuth_deg: f64,
     /// Beat of the throw within the hand period.
     pub beat: u64,
     /// Catching hand.
     pub catch_hand: u8,
-    /// Horizontal distance from throw point to catch point (signed: + toward +x), m.
+    /// Horizontal distance from throw point to catch point, m, negative when the catch
+    /// is toward -x (in the paper's plane: the signed x distance).
     pub distance_m: f64,
     /// Flight time F = value·b - D, s.
     pub flight_time_s: f64,
+    /// The throw point, m.
+    pub from_m: Vec3,
     /// Throwing hand.
     pub hand: u8,
-    /// Launch angle without drag, degrees.
+    /// Launch elevation without drag, degrees.
     pub ideal_angle_deg: f64,
     /// Launch speed without drag, m/s.
     pub ideal_speed_m_s: f64,
     /// The throw as written ("5", "4x", …).
     pub label: String,
-    /// Relative residual of the re-flown targets.
+    /// The launch velocity with the model [vx, vy, vz], m/s.
+    pub launch_velocity_m_s: Vec3,
+    /// Relative residual of the re-flown targets: the flight time relative to itself,
+    /// the catch point relative to the horizontal distance (to the flight's height for a
+    /// throw straight up).
     pub residual: f64,
     /// Speed correction for drag, percent.
     pub speed_correction_percent: f64,
     /// Launch speed with the model, m/s.
     pub speed_m_s: f64,
+    /// The catch point, m.
+    pub to_m: Vec3,
     /// Its value in beats.
     pub value: u32,
     #[serde(skip)]
-    launch: Option<Launch>,
+    launch: Option<Launch3>,
+}
+
+/// A designed or aimed launch is only planned if it re-flies to its catch point within
+/// this relative residual (as the planar design accepts its launches).
+const MAX_RESIDUAL: f64 = 1e-9;
+
+/// The launch that carries a ball from `from` to `to` in `t` under `space`'s model.
+///
+/// [`Space::aim`] for every model that aims; for one that cannot yet
+/// ([`FlightError::Unsupported`]: quadratic drag and the physical ball, until their
+/// Newton aim lands) the planar design at release height, [`launch_for_time_and_distance`]
+/// along the horizontal direction of the throw, which is exactly the same problem. When
+/// every model aims, the fallback arm goes and this is `space.aim(from, to, t)`.
+fn aim<M: FlightModel>(
+    space: &Space<M>,
+    from: Vec3,
+    to: Vec3,
+    t: f64,
+) -> Result<Launch3, AimError> {
+    match space.aim(from, to, t) {
+        Err(FlightError::Unsupported { .. }) if to[1] == from[1] => in_plane(space, from, to, t),
+        r => Ok(Launch3::from_velocity(r?.launch_velocity_m_s)?),
+    }
+}
+
+/// The planar design of a throw caught at release height, turned to its direction.
+fn in_plane<M: FlightModel>(
+    space: &Space<M>,
+    from: Vec3,
+    to: Vec3,
+    t: f64,
+) -> Result<Launch3, AimError> {
+    let (dx, dz) = (to[0] - from[0], to[2] - from[2]);
+    let d = dx.hypot(dz);
+    let dir = if d == 0.0 {
+        [1.0, 0.0]
+    } else {
+        [dx / d, dz / d]
+    };
+    let l = launch_for_time_and_distance(space.model(), t, d)?.launch;
+    let (vx, vy) = (l.vx_m_s(), l.vy_m_s());
+    Ok(Launch3::from_velocity([dir[0] * vx, vy, dir[1] * vx])?)
+}
+
+/// Why a throw could not be aimed: the aim or flight, or the planar design.
+enum AimError {
+    Flight(FlightError),
+    Design(DesignError),
+}
+
+impl From<FlightError> for AimError {
+    fn from(e: FlightError) -> Self {
+        AimError::Flight(e)
+    }
+}
+
+impl From<DesignError> for AimError {
+    fn from(e: DesignError) -> Self {
+        AimError::Design(e)
+    }
+}
+
+impl AimError {
+    /// As a design failure (the one error a throw's launch has always had).
+    fn design(self) -> DesignError {
+        match self {
+            AimError::Flight(e) => e.into(),
+            AimError::Design(e) => e,
+        }
+    }
+}
+
+/// An aimed throw, re-flown.
+#[derive(Clone, Copy, Debug)]
+struct Aimed {
+    launch: Launch3,
+    apex_height_m: Option<f64>,
+    apex_m: Option<Vec3>,
+    residual: f64,
+}
+
+/// Aims the throw from `from` to `to` in `t` and re-flies it to the catch height.
+fn aimed<M: FlightModel>(
+    space: &Space<M>,
+    from: Vec3,
+    to: Vec3,
+    t: f64,
+) -> Result<Aimed, DesignError> {
+    let go = || -> Result<Aimed, AimError> {
+        let launch = aim(space, from, to, t)?;
+        let f = space.flight(&launch, to[1] - from[1])?;
+        let apex_m = match f.apex_time_s {
+            Some(ta) => {
+                let p = space.state(&launch, ta)?.position_m;
+                Some([from[0] + p[0], from[1] + p[1], from[2] + p[2]])
+            }
+            None => None,
+        };
+        let want = [to[0] - from[0], to[2] - from[2]];
+        let got = f.landing_position_m;
+        let miss = (got[0] - want[0]).hypot(got[2] - want[1]);
+        let d = want[0].hypot(want[1]);
+        let scale = if d > 0.0 {
+            d
+        } else {
+            f.apex_height_m
+                .unwrap_or(0.0)
+                .max((to[1] - from[1]).abs())
+                .max(f64::MIN_POSITIVE)
+        };
+        Ok(Aimed {
+            launch,
+            apex_height_m: f.apex_height_m,
+            apex_m,
+            residual: ((f.flight_time_s - t).abs() / t).max(miss / scale),
+        })
+    };
+    let a = go().map_err(AimError::design)?;
+    if a.residual <= MAX_RESIDUAL {
+        return Ok(a);
+    }
+    let n = crate::param::short_number;
+    Err(DesignError::Unreachable {
+        what: format!("a flight time of {} s from {from:?} to {to:?} m", n(t)),
+        why: format!("the launch found misses it by {} (relative)", n(a.residual)),
+    })
 }
 
 /// A valid pattern ready to fly with the flight model `M`: its throws' launches.
@@ -359,13 +586,13 @@ pub struct Juggle<M: FlightModel = Model> {
     siteswap: ValidSiteswap,
     timing: Timing,
     hands: Hands,
-    model: M,
+    space: Space<M>,
     plans: Vec<ThrowPlan>,
 }
 
 impl<M: FlightModel> Juggle<M> {
     /// Plans every throw: its flight time from the timing, and the launch (with `model`,
-    /// and without drag for comparison) from its hand's throw point to the catching
+    /// and without drag for comparison) aimed from its hand's throw point to the catching
     /// hand's catch point. Fails when a throw is not longer than the dwell, or no launch
     /// reaches a catch point.
     pub fn new(
@@ -380,6 +607,7 @@ impl<M: FlightModel> Juggle<M> {
             hand: 0,
             source: e.into(),
         })?;
+        let (space, ideal) = (Space::new(model), Space::new(ideal));
         let placed = siteswap.placed_throws();
         // the lowest throw bounds the dwell (every flight at least PATTERN_MIN_FLIGHT_S)
         if let Some(v) = placed.iter().map(|p| p.value).filter(|&v| v > 0).min() {
@@ -388,69 +616,86 @@ impl<M: FlightModel> Juggle<M> {
         let mut plans = Vec::with_capacity(placed.len());
         let mut designed = std::collections::HashMap::new();
         for p in placed {
+            let from = hands.throw_point(p.hand);
             if p.value == 0 {
                 plans.push(ThrowPlan {
                     angle_correction_deg: 0.0,
                     angle_deg: 0.0,
-                    apex_height_m: 0.0,
+                    apex_height_m: Some(0.0),
+                    apex_m: None,
+                    azimuth_deg: 0.0,
                     beat: p.beat,
                     catch_hand: p.hand,
                     distance_m: 0.0,
                     flight_time_s: 0.0,
+                    from_m: from,
                     hand: p.hand,
                     ideal_angle_deg: 0.0,
                     ideal_speed_m_s: 0.0,
                     label: "0".into(),
+                    launch_velocity_m_s: [0.0; 3],
                     residual: 0.0,
                     speed_correction_percent: 0.0,
                     speed_m_s: 0.0,
+                    to_m: from,
                     value: 0,
                     launch: None,
                 });
                 continue;
             }
             let f = timing.flight_time_s(p.value);
-            let dx = hands.catch_x(p.land_hand) - hands.throw_x(p.hand);
-            let err = |e| JuggleError::Design {
+            let to = hands.catch_point(p.land_hand);
+            let (dx, dz) = (to[0] - from[0], to[2] - from[2]);
+            let distance = if dx < 0.0 {
+                -dx.hypot(dz)
+            } else {
+                dx.hypot(dz)
+            };
+            let err = |source| JuggleError::Design {
                 value: p.value,
                 hand: p.hand,
-                source: e,
+                source,
             };
-            // a launch depends only on the value and the distance (at most 36 · 2 of
-            // them), so each is designed once however long the pattern
-            let key = (p.value, dx.abs().to_bits());
+            // a launch depends only on the value and the two hands (at most 36 · 4 of
+            // them), so each is aimed once however long the pattern
+            let key = (p.value, p.hand, p.land_hand);
             let (d, di) = match designed.get(&key) {
                 Some(&pair) => pair,
                 None => {
-                    let d = launch_for_time_and_distance(&model, f, dx.abs()).map_err(err)?;
-                    let di = launch_for_time_and_distance(&ideal, f, dx.abs()).map_err(err)?;
+                    let d = aimed(&space, from, to, f).map_err(err)?;
+                    let di = aimed(&ideal, from, to, f).map_err(err)?;
                     designed.insert(key, (d, di));
                     (d, di)
                 }
             };
+            let (l, li) = (d.launch, di.launch);
             plans.push(ThrowPlan {
-                angle_correction_deg: d.launch.angle_deg() - di.launch.angle_deg(),
-                angle_deg: d.launch.angle_deg(),
-                apex_height_m: d.flight.apex_height_m,
+                angle_correction_deg: l.elevation_deg() - li.elevation_deg(),
+                angle_deg: l.elevation_deg(),
+                apex_height_m: d.apex_height_m,
+                apex_m: d.apex_m,
+                azimuth_deg: l.azimuth_deg(),
                 beat: p.beat,
                 catch_hand: p.land_hand,
-                distance_m: dx,
+                distance_m: distance,
                 flight_time_s: f,
+                from_m: from,
                 hand: p.hand,
-                ideal_angle_deg: di.launch.angle_deg(),
-                ideal_speed_m_s: di.launch.speed_m_s(),
+                ideal_angle_deg: li.elevation_deg(),
+                ideal_speed_m_s: li.speed_m_s(),
                 label: siteswap.label(p),
+                launch_velocity_m_s: l.velocity_m_s(),
                 residual: d.residual,
-                speed_correction_percent: 100.0
-                    * (d.launch.speed_m_s() / di.launch.speed_m_s() - 1.0),
-                speed_m_s: d.launch.speed_m_s(),
+                speed_correction_percent: 100.0 * (l.speed_m_s() / li.speed_m_s() - 1.0),
+                speed_m_s: l.speed_m_s(),
+                to_m: to,
                 value: p.value,
-                launch: Some(d.launch),
+                launch: Some(l),
             });
             let plan = &plans[plans.len() - 1];
             let finite = [
                 plan.angle_deg,
-                plan.apex_height_m,
+                plan.apex_height_m.unwrap_or(0.0),
                 plan.ideal_angle_deg,
                 plan.ideal_speed_m_s,
                 plan.residual,
@@ -459,14 +704,16 @@ impl<M: FlightModel> Juggle<M> {
                 plan.angle_correction_deg,
             ]
             .iter()
+            .chain(plan.apex_m.iter().flatten())
+            .chain(&plan.launch_velocity_m_s)
             .all(|x| x.is_finite());
             if !finite {
                 return Err(JuggleError::NotFinite {
                     value: p.value,
                     hand: p.hand,
-                    model: model.name(),
+                    model: space.model().name(),
                     flight_time_s: f,
-                    distance_m: dx.abs(),
+                    distance_m: distance.abs(),
                 });
             }
         }
@@ -474,7 +721,7 @@ impl<M: FlightModel> Juggle<M> {
             siteswap,
             timing,
             hands,
-            model,
+            space,
             plans,
         })
     }
@@ -501,7 +748,7 @@ impl<M: FlightModel> Juggle<M> {
 
     /// The flight model.
     pub fn model(&self) -> &M {
-        &self.model
+        self.space.model()
     }
 
     /// One plan per throw of the hand period (an odd asynchronous period is listed twice,
@@ -510,8 +757,8 @@ impl<M: FlightModel> Juggle<M> {
         &self.plans
     }
 
-    /// The launch of a planned throw (None for a 0).
-    pub fn launch_of(&self, plan: &ThrowPlan) -> Option<Launch> {
+    /// The launch of a planned throw (None for a 0), from the plan's `from_m`.
+    pub fn launch_of(&self, plan: &ThrowPlan) -> Option<Launch3> {
         plan.launch
     }
 
@@ -544,8 +791,8 @@ impl<M: FlightModel> Juggle<M> {
         let mut next_ball = 0u32;
         let mut segs = Vec::new();
         // flight table per plan: samples for Hermite interpolation, one per distinct
-        // launch (plans of the same value and distance share it)
-        let mut made: std::collections::HashMap<(u32, u64), std::sync::Arc<FlightTable>> =
+        // launch (plans of the same value and hands share it)
+        let mut made: std::collections::HashMap<(u32, u8, u8), std::sync::Arc<FlightTable>> =
             std::collections::HashMap::new();
         let mut tables: Vec<Option<std::sync::Arc<FlightTable>>> =
             Vec::with_capacity(self.plans.len());
@@ -554,11 +801,11 @@ impl<M: FlightModel> Juggle<M> {
                 tables.push(None);
                 continue;
             };
-            let key = (p.value, p.distance_m.abs().to_bits());
+            let key = (p.value, p.hand, p.catch_hand);
             let table = match made.get(&key) {
                 Some(t) => t.clone(),
                 None => {
-                    let t = FlightTable::new(&self.model, &l, p.flight_time_s).map_err(|e| {
+                    let t = FlightTable::new(&self.space, &l, p.flight_time_s).map_err(|e| {
                         JuggleError::Design {
                             value: p.value,
                             hand: p.hand,
@@ -572,6 +819,7 @@ impl<M: FlightModel> Juggle<M> {
             };
             tables.push(Some(table));
         }
+        let scoop = self.hands.scoop_depth_m;
         for rep in 0..(reps_before + reps_after) {
             let base = first_beat + (rep * hp) as i64;
             for (i, p) in placed.iter().enumerate() {
@@ -598,8 +846,7 @@ impl<M: FlightModel> Juggle<M> {
                     start_s: t_throw,
                     end_s: t_catch,
                     kind: SegmentKind::Flight {
-                        x0: self.hands.throw_x(p.hand),
-                        dir: plan.distance_m.signum(),
+                        from: plan.from_m,
                         table,
                     },
                 });
@@ -612,9 +859,9 @@ impl<M: FlightModel> Juggle<M> {
                         start_s: t_catch,
                         end_s: t_next,
                         kind: SegmentKind::Hold {
-                            from_x: self.hands.catch_x(p.land_hand),
-                            to_x: self.hands.throw_x(p.land_hand),
-                            depth: self.hands.scoop_depth_m,
+                            from: self.hands.catch_point(p.land_hand),
+                            to: self.hands.throw_point(p.land_hand),
+                            depth: scoop,
                         },
                     });
                 }
@@ -629,34 +876,37 @@ impl<M: FlightModel> Juggle<M> {
     }
 }
 
-/// A flight sampled finely for cubic Hermite interpolation (positions and velocities
-/// from the model, accurate to the model's own accuracy over the flight).
+/// A flight sampled finely for cubic Hermite interpolation (positions relative to the
+/// release and velocities from the model, accurate to the model's own accuracy over the
+/// flight).
 #[derive(Clone, Debug)]
 struct FlightTable {
     dt: f64,
-    states: Vec<[f64; 4]>,
+    /// (x, y, z, vx, vy, vz) at τ = i·dt.
+    states: Vec<[f64; 6]>,
 }
 
 impl FlightTable {
     const N: usize = 256;
 
-    fn new<M: FlightModel + ?Sized>(
-        model: &M,
-        launch: &Launch,
+    fn new<M: FlightModel>(
+        space: &Space<M>,
+        launch: &Launch3,
         flight_time_s: f64,
-    ) -> Result<Self, crate::flight::FlightError> {
+    ) -> Result<Self, FlightError> {
         let dt = flight_time_s / Self::N as f64;
         let states = (0..=Self::N)
             .map(|i| {
-                model
-                    .state(launch, i as f64 * dt)
-                    .map(|s| [s.x_m, s.y_m, s.vx_m_s, s.vy_m_s])
+                space.state(launch, i as f64 * dt).map(|s| {
+                    let (p, v) = (s.position_m, s.velocity_m_s);
+                    [p[0], p[1], p[2], v[0], v[1], v[2]]
+                })
             })
             .collect::<Result<_, _>>()?;
         Ok(Self { dt, states })
     }
 
-    fn at(&self, tau: f64) -> (f64, f64) {
+    fn at(&self, tau: f64) -> Vec3 {
         let u = (tau / self.dt).clamp(0.0, Self::N as f64);
         let i = (u.floor() as usize).min(Self::N - 1);
         let s = u - i as f64;
@@ -669,20 +919,22 @@ impl FlightTable {
                 + (-2.0 * s3 + 3.0 * s2) * p1
                 + (s3 - s2) * h * v1
         };
-        (herm(a[0], a[2], b[0], b[2]), herm(a[1], a[3], b[1], b[3]))
+        std::array::from_fn(|k| herm(a[k], a[k + 3], b[k], b[k + 3]))
     }
 }
 
 #[derive(Clone, Debug)]
 enum SegmentKind {
     Flight {
-        x0: f64,
-        dir: f64,
+        /// The release point.
+        from: Vec3,
         table: std::sync::Arc<FlightTable>,
     },
     Hold {
-        from_x: f64,
-        to_x: f64,
+        /// The catch point.
+        from: Vec3,
+        /// The throw point.
+        to: Vec3,
         depth: f64,
     },
 }
@@ -696,23 +948,21 @@ struct Segment {
 }
 
 impl Segment {
-    fn position(&self, t: f64) -> (f64, f64) {
+    fn position(&self, t: f64) -> Vec3 {
         match &self.kind {
-            SegmentKind::Flight { x0, dir, table, .. } => {
-                let (x, y) = table.at(t - self.start_s);
-                (x0 + dir * x, y)
+            SegmentKind::Flight { from, table } => {
+                let r = table.at(t - self.start_s);
+                [from[0] + r[0], from[1] + r[1], from[2] + r[2]]
             }
-            SegmentKind::Hold {
-                from_x,
-                to_x,
-                depth,
-            } => {
+            SegmentKind::Hold { from, to, depth } => {
                 let u = ((t - self.start_s) / (self.end_s - self.start_s)).clamp(0.0, 1.0);
                 let smooth = u * u * (3.0 - 2.0 * u);
-                (
-                    from_x + (to_x - from_x) * smooth,
-                    -depth * (std::f64::consts::PI * u).sin(),
-                )
+                let along = |k: usize| from[k] + (to[k] - from[k]) * smooth;
+                [
+                    along(0),
+                    along(1) - depth * (std::f64::consts::PI * u).sin(),
+                    along(2),
+                ]
             }
         }
     }
@@ -727,8 +977,10 @@ pub struct BallSample {
     pub ball: u32,
     /// Horizontal position, m.
     pub x_m: f64,
-    /// Height above release, m.
+    /// Height above the throw points, m.
     pub y_m: f64,
+    /// Depth, m.
+    pub z_m: f64,
     /// In flight (else in a hand).
     pub in_flight: bool,
 }
@@ -747,6 +999,8 @@ pub struct Approach {
     pub x_m: f64,
     /// Midpoint height, m.
     pub y_m: f64,
+    /// Midpoint depth, m.
+    pub z_m: f64,
 }
 
 /// Every ball's path over a time window.
@@ -756,6 +1010,12 @@ pub struct Simulation {
     duration_s: f64,
     dt_s: f64,
     balls: u32,
+}
+
+/// The squared distance of two points.
+fn dist2(p: Vec3, q: Vec3) -> f64 {
+    let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+    d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
 }
 
 impl Simulation {
@@ -793,12 +1053,13 @@ impl Simulation {
             here.clear();
             here.extend(alive.iter().map(|&i| {
                 let s = &segs[i];
-                let (x, y) = s.position(t);
+                let p = s.position(t);
                 BallSample {
                     t_s: t,
                     ball: s.ball,
-                    x_m: x,
-                    y_m: y,
+                    x_m: p[0],
+                    y_m: p[1],
+                    z_m: p[2],
                     in_flight: matches!(s.kind, SegmentKind::Flight { .. }),
                 }
             }));
@@ -809,21 +1070,24 @@ impl Simulation {
         Ok(())
     }
 
-    /// Writes the samples as CSV: a header `t_s,ball,x_m,y_m,state`, then one row per
+    /// Writes the samples as CSV: a header `t_s,ball,x_m,y_m,z_m,state`, then one row per
     /// sample in time then ball order, numbers in their shortest round-trip form (ryu),
     /// state `in_flight` or `in_hand`. Streams: memory does not grow with the duration.
     pub fn write_csv<W: Write>(&self, mut w: W) -> std::io::Result<()> {
-        let (mut bt, mut bx, mut by) = (ryu::Buffer::new(), ryu::Buffer::new(), ryu::Buffer::new());
-        writeln!(w, "t_s,ball,x_m,y_m,state")?;
+        let mut b = [ryu::Buffer::new(), ryu::Buffer::new(), ryu::Buffer::new()];
+        let mut bt = ryu::Buffer::new();
+        writeln!(w, "t_s,ball,x_m,y_m,z_m,state")?;
         self.sweep(|here| {
             for s in here {
+                let [bx, by, bz] = &mut b;
                 writeln!(
                     w,
-                    "{},{},{},{},{}",
+                    "{},{},{},{},{},{}",
                     bt.format(s.t_s),
                     s.ball,
                     bx.format(s.x_m),
                     by.format(s.y_m),
+                    bz.format(s.z_m),
                     if s.in_flight { "in_flight" } else { "in_hand" }
                 )?;
             }
@@ -836,9 +1100,9 @@ impl Simulation {
         self.balls
     }
 
-    /// The closest approach between two balls both in flight, found on a grid of
-    /// 1/200 of the shorter flight and refined by golden-section search; None when no two
-    /// balls are ever aloft together.
+    /// The closest approach of the centres of two balls both in flight, in space: found
+    /// on a grid of 1/200 of the shorter flight and refined by golden-section search;
+    /// None when no two balls are ever aloft together.
     pub fn closest_approach(&self) -> Option<Approach> {
         let flights: Vec<&Segment> = self
             .segments
@@ -868,17 +1132,13 @@ impl Simulation {
                 }
                 // the search compares squared distances (no square root); the distance
                 // itself is taken once, at the end
-                let dist2 = |t: f64| {
-                    let (p, q) = (a.position(t), b.position(t));
-                    let (dx, dy) = (p.0 - q.0, p.1 - q.1);
-                    dx * dx + dy * dy
-                };
+                let d2 = |t: f64| dist2(a.position(t), b.position(t));
                 let n = 200usize;
                 let h = (hi - lo) / n as f64;
-                let (mut tm, mut dm) = (lo, dist2(lo));
+                let (mut tm, mut dm) = (lo, d2(lo));
                 for k in 1..=n {
                     let t = lo + k as f64 * h;
-                    let d = dist2(t);
+                    let d = d2(t);
                     if d < dm {
                         dm = d;
                         tm = t;
@@ -890,23 +1150,24 @@ impl Simulation {
                 for _ in 0..60 {
                     let c = x1 - phi * (x1 - x0);
                     let d = x0 + phi * (x1 - x0);
-                    if dist2(c) < dist2(d) {
+                    if d2(c) < d2(d) {
                         x1 = d;
                     } else {
                         x0 = c;
                     }
                 }
                 let t = 0.5 * (x0 + x1);
-                let t = if dist2(t) < dm { t } else { tm };
+                let t = if d2(t) < dm { t } else { tm };
                 let (p, q) = (a.position(t), b.position(t));
-                let d = (p.0 - q.0).hypot(p.1 - q.1);
+                let d = (p[0] - q[0]).hypot(p[1] - q[1]).hypot(p[2] - q[2]);
                 if best.is_none_or(|bst| d < bst.distance_m) {
                     best = Some(Approach {
                         distance_m: d,
                         t_s: t,
                         balls: [a.ball.min(b.ball), a.ball.max(b.ball)],
-                        x_m: 0.5 * (p.0 + q.0),
-                        y_m: 0.5 * (p.1 + q.1),
+                        x_m: 0.5 * (p[0] + q[0]),
+                        y_m: 0.5 * (p[1] + q[1]),
+                        z_m: 0.5 * (p[2] + q[2]),
                     });
                 }
             }

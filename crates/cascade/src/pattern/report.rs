@@ -1,8 +1,8 @@
 //! A pattern flown and checked in one call: [`Juggle::report`] simulates every ball over
 //! a few hand periods and returns a [`PatternReport`] (the `cascade pattern --json`
 //! document: the siteswap's analysis, timing, Shannon's theorem, hands, every throw's
-//! launch, the closest approach of two balls in flight) that also writes the trajectory
-//! CSV to any [`std::io::Write`].
+//! launch in space, the closest approach of two balls in flight, in 3D) that also writes
+//! the trajectory CSV (x, y, z of every ball) to any [`std::io::Write`].
 //!
 //! ```
 //! use cascade::flight::{Ideal, Model};
@@ -23,7 +23,7 @@
 //! assert_eq!(report.collision.ball_radius_m, 0.0325);
 //! let mut csv = Vec::new();
 //! report.write_trajectory_csv(&mut csv).unwrap();
-//! assert!(csv.starts_with(b"t_s,ball,x_m,y_m,state\n0.0,"));
+//! assert!(csv.starts_with(b"t_s,ball,x_m,y_m,z_m,state\n0.0,"));
 //! // 2 hand periods of 2 beats, 1 s, sampled every 0.05 s: 21 times, 3 balls each
 //! assert_eq!(csv.iter().filter(|&&c| c == b'\n').count(), 1 + 21 * 3);
 //! ```
@@ -111,7 +111,8 @@ impl ShannonCheck {
 pub struct CollisionCheck {
     /// The ball radius used, m.
     pub ball_radius_m: f64,
-    /// The closest approach of two balls both in flight (None when never two are).
+    /// The closest approach of the centres of two balls both in flight, in space (None
+    /// when never two are).
     pub closest: Option<Approach>,
     /// The closest approach is less than one ball diameter.
     pub touching: bool,
@@ -237,7 +238,7 @@ impl<M: FlightModel> ReportBuilder<'_, M> {
                 closest,
                 touching: closest.is_some_and(|c| c.distance_m < 2.0 * radius),
             },
-            hands: *j.hands(),
+            hands: j.hands().clone(),
             model: j.model().name(),
             shannon: ShannonCheck::of(j.siteswap(), timing),
             throws: j.plans().to_vec(),
