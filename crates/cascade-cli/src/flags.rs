@@ -48,6 +48,8 @@ pub const FLAGS: &[(Param, &str)] = &[
     (Param::CatchHeight, "--catch-height"),
     (Param::Position, "--from"),
     (Param::Wind, "--wind"),
+    (Param::DepthOffset, "--depth-offset"),
+    (Param::SigmaAzimuth, "--sigma-azimuth"),
 ];
 
 /// The flag of `p`: from `overrides` (a command whose flag for it differs), else the
