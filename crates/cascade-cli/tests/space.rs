@@ -148,7 +148,7 @@ fn downward_throw_has_no_apex_and_wind_moves_the_catch() {
     }
     // the text form says there is no apex
     let text = stdout(&cascade(
-        &with_wind[..with_wind.len() - 1]
+        &with_wind
             .iter()
             .copied()
             .filter(|a| *a != "--json")
