@@ -42,7 +42,7 @@
 //! // catch point (+0.3 m); without drag v0x = 0.5 m / 0.5 s and v0y = g·T/2
 //! let plan = &juggle.plans()[0];
 //! assert_eq!((plan.hand, plan.catch_hand), (0, 1));
-//! assert_eq!((plan.from_m, plan.to_m), ([-0.2, 0.0, 0.0], [0.3, 0.0, 0.0]));
+//! assert_eq!((plan.from_m, plan.to_m), ([-0.2, 0.0, 0.0], [0.2 + 0.1, 0.0, 0.0]));
 //! assert!((plan.flight_time_s - 0.5).abs() < 1e-15);
 //! assert!((plan.distance_m - 0.5).abs() < 1e-15);
 //! let v = plan.launch_velocity_m_s;

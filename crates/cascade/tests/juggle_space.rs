@@ -1,0 +1,604 @@
+//! Patterns and the Monte Carlo in space (issue 12, items 3 and 4): the hand layout, every
+//! throw aimed in 3D against the closed forms of the ideal and the linear-drag flight,
+//! the planar plans of the paper's layout kept (against the planar design they came
+//! from), the closest approach of two balls in 3D against the exact minimum of their
+//! uniform relative motion, the scoop between a catch and a throw point at different
+//! heights, and the Monte Carlo's azimuth noise, 3D reach rule, 3D collisions, shard
+//! parameters and determinism.
+
+use cascade::design::launch_for_time_and_distance;
+use cascade::flight::{Ideal, Launch, LinearDrag, Model, QuadraticDrag, Space, Vec3};
+use cascade::noise::{
+    self, normal_cdf, Cause, Criteria, Level, MonteCarlo, Noise, NoiseError, Shard,
+};
+use cascade::param::Param;
+use cascade::pattern::juggle::{Dwell, Hands, Juggle, Timing};
+use cascade::pattern::siteswap::ValidSiteswap;
+
+const G: f64 = 9.80665;
+
+fn ideal() -> Model {
+    Model::Ideal(Ideal::new(G).unwrap())
+}
+
+fn hands(depth: [f64; 2], catch_height: f64) -> Hands {
+    Hands::builder()
+        .depth_offset_m(depth)
+        .catch_height_m(catch_height)
+        .build()
+        .unwrap()
+}
+
+fn juggle(pattern: &str, beat: f64, ratio: f64, hands: Hands, model: Model) -> Juggle {
+    Juggle::new(
+        ValidSiteswap::parse(pattern).unwrap(),
+        Timing::new(beat, Dwell::Ratio(ratio)).unwrap(),
+        hands,
+        model,
+    )
+    .unwrap()
+}
+
+fn sub(a: Vec3, b: Vec3) -> Vec3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn norm(a: Vec3) -> f64 {
+    a[0].hypot(a[1]).hypot(a[2])
+}
+
+/// The layout: hand i throws from (∓w/2, 0, z_i) and catches at (∓(w/2 + c), h, z_i);
+/// the defaults are the paper's plane (w = 0.3, c = 0.1, h = 0, z = 0), one juggler.
+/// Every value out of its range names its parameter.
+#[test]
+fn hands_are_points_in_space() {
+    let d = Hands::default();
+    assert!(d.is_planar());
+    let pts: Vec<(Vec3, Vec3)> = d.hands().iter().map(|h| (h.throw_m, h.catch_m)).collect();
+    assert_eq!(
+        pts,
+        [
+            ([-0.15, 0.0, 0.0], [-0.25, 0.0, 0.0]),
+            ([0.15, 0.0, 0.0], [0.25, 0.0, 0.0])
+        ]
+    );
+    let h = Hands::builder()
+        .separation_m(0.4)
+        .catch_offset_m(0.15)
+        .catch_height_m(-0.1)
+        .depth_offset_m([-0.05, 0.02])
+        .build()
+        .unwrap();
+    assert!(!h.is_planar());
+    assert_eq!(h.throw_point(0), [-0.2, 0.0, -0.05]);
+    assert_eq!(h.catch_point(0), [-0.2 - 0.15, -0.1, -0.05]);
+    assert_eq!(h.throw_point(1), [0.2, 0.0, 0.02]);
+    assert_eq!(h.catch_point(1), [0.2 + 0.15, -0.1, 0.02]);
+    assert!(h.hands().iter().all(|h| h.juggler == 0));
+    assert_eq!(
+        (h.catch_height_m(), h.depth_offset_m()),
+        (-0.1, [-0.05, 0.02])
+    );
+    // the JSON keys, in alphabetical order, old ones included
+    let v = serde_json::to_value(&h).unwrap();
+    let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
+    assert_eq!(
+        keys,
+        [
+            "catch_height_m",
+            "catch_offset_m",
+            "depth_offset_m",
+            "hands",
+            "scoop_depth_m",
+            "separation_m"
+        ]
+    );
+    assert_eq!(
+        serde_json::to_string(&v).unwrap(),
+        serde_json::to_string(&h).unwrap()
+    );
+    let param = |b: cascade::pattern::juggle::HandsBuilder| b.build().unwrap_err();
+    let e = param(Hands::builder().depth_offset_m([0.0, 10.5]));
+    assert_eq!(e.parameter, Param::DepthOffset);
+    assert_eq!(
+        e.to_string(),
+        "depth offset must be in [-10, 10] m, got 10.5"
+    );
+    let e = param(Hands::builder().catch_height_m(f64::NAN));
+    assert_eq!(e.parameter, Param::CatchHeight);
+    let e = param(Hands::builder().depth_offset_m([f64::INFINITY, 0.0]));
+    assert_eq!(e.parameter, Param::DepthOffset);
+}
+
+/// Without air the ball is at from + v T - g T²/2 ŷ at T, so the aim that reaches `to` is
+/// v = ((to - from)_x/T, (to - from)_y/T + g T/2, (to - from)_z/T): every plan of "531"
+/// with hands at different depths and catches 0.12 m below has that launch (to 1e-14
+/// relative: a few roundings), its points and its flight time, and a 1 that must fall
+/// 0.12 m in 0.1 s is thrown downward, with no apex (JSON null).
+#[test]
+fn ideal_aims_are_the_closed_form() {
+    let hands = hands([-0.05, 0.03], -0.12);
+    let j = juggle("531", 0.25, 0.3, hands.clone(), ideal());
+    let d = j.timing().dwell_s();
+    for p in j.plans().iter().filter(|p| p.value > 0) {
+        let t = p.value as f64 * 0.25 - d;
+        assert_eq!(p.from_m, hands.throw_point(p.hand));
+        assert_eq!(p.to_m, hands.catch_point(p.catch_hand));
+        assert!((p.flight_time_s - t).abs() < 1e-15);
+        let dl = sub(p.to_m, p.from_m);
+        let want = [dl[0] / t, dl[1] / t + 0.5 * G * t, dl[2] / t];
+        let v = p.launch_velocity_m_s;
+        for k in 0..3 {
+            assert!(
+                (v[k] - want[k]).abs() < 1e-14 * norm(want),
+                "{} {k}: {v:?} vs {want:?}",
+                p.label
+            );
+        }
+        let speed = norm(want);
+        assert!((p.speed_m_s / speed - 1.0).abs() < 1e-14);
+        assert!((p.ideal_speed_m_s / speed - 1.0).abs() < 1e-14);
+        let elevation = want[1].atan2(want[0].hypot(want[2])).to_degrees();
+        assert!((p.angle_deg - elevation).abs() < 1e-12);
+        let azimuth = want[2].atan2(want[0]).to_degrees().rem_euclid(360.0);
+        assert!((p.azimuth_deg - azimuth).abs() < 1e-12, "{}", p.label);
+        assert!(p.residual < 1e-14, "{}", p.residual);
+        // the distance: horizontal, negative toward -x
+        assert!((p.distance_m.abs() - dl[0].hypot(dl[2])).abs() < 1e-16);
+        assert_eq!(p.distance_m < 0.0, dl[0] < 0.0);
+        match p.apex_height_m {
+            // apex height v_y²/(2g), at time v_y/g
+            Some(h) => {
+                assert!(want[1] > 0.0);
+                assert!((h - want[1] * want[1] / (2.0 * G)).abs() < 1e-14);
+                let ta = want[1] / G;
+                let a = p.apex_m.unwrap();
+                assert!((a[0] - (p.from_m[0] + want[0] * ta)).abs() < 1e-14);
+                assert!((a[2] - (p.from_m[2] + want[2] * ta)).abs() < 1e-14);
+            }
+            None => assert!(want[1] <= 0.0 && p.apex_m.is_none()),
+        }
+    }
+    // a 1 at dwell ratio 0.3 flies 0.25 - 0.15 = 0.1 s: v_y = -0.12/0.1 + g·0.05 < 0
+    let one = j.plans().iter().find(|p| p.value == 1).unwrap();
+    assert!(one.launch_velocity_m_s[1] < 0.0 && one.angle_deg < 0.0);
+    assert_eq!(one.apex_height_m, None);
+    let v = serde_json::to_value(one).unwrap();
+    assert!(v["apex_height_m"].is_null() && v["apex_m"].is_null());
+}
+
+/// Linear drag: x(T) = v0 (1 - e^{-λT})/λ horizontally and
+/// y(T) = (v0y + g/λ)(1 - e^{-λT})/λ - gT/λ (paper eqs. 31-34, per component): every
+/// aimed launch of "(4,2x)*" with depth offsets lands on its catch point at T, to
+/// 1e-12 m (the closed form's rounding).
+#[test]
+fn linear_drag_aims_reach_their_catch_points() {
+    let lam = 0.3;
+    let model = Model::Linear(LinearDrag::new(G, lam).unwrap());
+    let j = juggle("(4,2x)*", 0.25, 0.5, hands([0.04, -0.06], 0.0), model);
+    for p in j.plans().iter().filter(|p| p.value > 0) {
+        let t = p.flight_time_s;
+        let v = p.launch_velocity_m_s;
+        let e = -(-lam * t).exp_m1() / lam;
+        let reached = [v[0] * e, (v[1] + G / lam) * e - G * t / lam, v[2] * e];
+        let want = sub(p.to_m, p.from_m);
+        assert!(
+            norm(sub(reached, want)) < 1e-12,
+            "{}: {reached:?} vs {want:?}",
+            p.label
+        );
+        assert!(p.residual < 1e-12);
+        // drag asks for more speed than the ideal aim
+        assert!(p.speed_m_s > p.ideal_speed_m_s && p.speed_correction_percent > 0.0);
+    }
+}
+
+/// In the paper's plane (the default hands) every plan is the planar design it always
+/// was: speed and elevation equal `launch_for_time_and_distance` over the x distance to
+/// 2e-15 relative, the azimuth is 0 or 180°, the distance the signed x distance, and the
+/// velocity has no z component: ideal, linear and quadratic drag.
+#[test]
+fn planar_plans_are_the_planar_design() {
+    for model in [
+        ideal(),
+        Model::Linear(LinearDrag::new(G, 0.05).unwrap()),
+        Model::Quadratic(QuadraticDrag::new(G, 0.0078).unwrap()),
+    ] {
+        let j = juggle("b97531", 0.25, 0.2, Hands::default(), model);
+        for p in j.plans().iter().filter(|p| p.value > 0) {
+            let dx = p.to_m[0] - p.from_m[0];
+            assert_eq!(p.distance_m, dx);
+            let d = launch_for_time_and_distance(&model, p.flight_time_s, dx.abs()).unwrap();
+            let di =
+                launch_for_time_and_distance(&Ideal::new(G).unwrap(), p.flight_time_s, dx.abs())
+                    .unwrap();
+            let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+            assert!(
+                rel(p.speed_m_s, d.launch.speed_m_s()) <= 2e-15,
+                "{}",
+                p.label
+            );
+            assert!(
+                rel(p.angle_deg, d.launch.angle_deg()) <= 2e-15,
+                "{}",
+                p.label
+            );
+            assert!(rel(p.ideal_speed_m_s, di.launch.speed_m_s()) <= 2e-15);
+            assert!(rel(p.ideal_angle_deg, di.launch.angle_deg()) <= 2e-15);
+            assert!(rel(p.apex_height_m.unwrap(), d.flight.apex_height_m) <= 2e-15);
+            assert_eq!(p.azimuth_deg, if dx < 0.0 { 180.0 } else { 0.0 });
+            assert_eq!(p.launch_velocity_m_s[2], 0.0);
+        }
+    }
+}
+
+/// The exact closest approach of "3" (ideal, beat b, flight time F, plans `v`, throw
+/// points `from`) over [0, duration]: the ball thrown at beat k from hand k mod 2 is at
+/// from + v τ - g τ²/2 ŷ, τ = t - k b; two balls feel the same g, so their separation is
+/// linear in t and its smallest length on a common interval is at the clamped foot of
+/// the perpendicular.
+fn exact_closest(b: f64, f: f64, v: [Vec3; 2], from: [Vec3; 2], duration: f64) -> f64 {
+    let pos = |k: i64, t: f64| {
+        let h = k.rem_euclid(2) as usize;
+        let tau = t - k as f64 * b;
+        [
+            from[h][0] + v[h][0] * tau,
+            from[h][1] + v[h][1] * tau - 0.5 * G * tau * tau,
+            from[h][2] + v[h][2] * tau,
+        ]
+    };
+    let mut best = f64::INFINITY;
+    let last = (duration / b).ceil() as i64;
+    for k in -4..=last {
+        for m in k + 1..=k + 3 {
+            let lo = (m as f64 * b).max(0.0);
+            let hi = (k as f64 * b + f).min(duration);
+            if hi <= lo {
+                continue;
+            }
+            let d0 = sub(pos(k, lo), pos(m, lo));
+            let d1 = sub(pos(k, hi), pos(m, hi));
+            let slope = sub(d1, d0);
+            let s2: f64 = slope.iter().map(|x| x * x).sum();
+            let dot: f64 = d0.iter().zip(&slope).map(|(a, b)| a * b).sum();
+            let u = if s2 > 0.0 {
+                (-dot / s2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let p = [
+                d0[0] + u * slope[0],
+                d0[1] + u * slope[1],
+                d0[2] + u * slope[2],
+            ];
+            best = best.min(norm(p));
+        }
+    }
+    best
+}
+
+/// The simulation's closest approach of "3" is the exact one (to 1e-10 m: the flight
+/// table is exact for a parabola, and golden section finds the minimum of a quadratic
+/// to far better), in the plane and with hands at depths ∓0.05 m (catching 0.05 m below
+/// the throws), and it reports the midpoint's depth.
+#[test]
+fn closest_approach_is_exact_in_space() {
+    let (b, r) = (0.25, 0.65);
+    for (depth, h) in [([0.0, 0.0], 0.0), ([-0.05, 0.05], -0.05)] {
+        let j = juggle("3", b, r, hands(depth, h), ideal());
+        let f = j.plans()[0].flight_time_s;
+        let v = [
+            j.plans()[0].launch_velocity_m_s,
+            j.plans()[1].launch_velocity_m_s,
+        ];
+        let from = [j.plans()[0].from_m, j.plans()[1].from_m];
+        let c = j.simulate(3.0, 0.01).unwrap().closest_approach().unwrap();
+        let exact = exact_closest(b, f, v, from, 3.0);
+        assert!(
+            (c.distance_m - exact).abs() < 1e-10,
+            "{depth:?}: {} vs {exact}",
+            c.distance_m
+        );
+        if depth == [0.0, 0.0] {
+            assert_eq!(c.z_m, 0.0);
+        } else {
+            assert!(c.z_m.abs() <= 0.05);
+        }
+    }
+}
+
+/// The trajectory in space: at t = 0 a ball leaves hand 0's throw point (z = z0); in the
+/// hand the ball goes from the catch point (y = h) to the throw point (y = 0) at its
+/// hand's depth, and halfway through the hold (u = 1/2, smooth step 1/2) it is at the
+/// midpoint of the two, one scoop depth lower: x = w/2 + c/2, y = h/2 - scoop, z = z1.
+/// "3" at b = 0.25 s, D = 0.25 s: caught at 0.5 s, thrown at 0.75 s, so at 0.625 s.
+#[test]
+fn hold_and_flight_in_space() {
+    let (h, z) = (-0.1, [-0.05, 0.07]);
+    let j = juggle("3", 0.25, 0.5, hands(z, h), ideal());
+    let s = j.simulate(1.0, 0.125).unwrap().samples();
+    let at0: Vec<_> = s.iter().filter(|x| x.t_s == 0.0 && x.in_flight).collect();
+    assert!(at0
+        .iter()
+        .any(|x| (x.x_m, x.y_m, x.z_m) == (-0.15, 0.0, z[0])));
+    let mid: Vec<_> = s
+        .iter()
+        .filter(|x| x.t_s == 0.625 && !x.in_flight && x.x_m > 0.0)
+        .collect();
+    assert_eq!(mid.len(), 1, "{s:?}");
+    let m = mid[0];
+    assert!((m.x_m - (0.15 + 0.05)).abs() < 1e-15);
+    assert!((m.y_m - (h / 2.0 - Hands::DEFAULT_SCOOP_DEPTH_M)).abs() < 1e-15);
+    assert_eq!(m.z_m, z[1]);
+    // and the hold starts on the catch point: the 3 thrown at 0 by hand 0 is in hand 1,
+    // at its catch point, at 0.5 s
+    let caught: Vec<_> = s
+        .iter()
+        .filter(|x| x.t_s == 0.5 && !x.in_flight && x.x_m > 0.0)
+        .collect();
+    assert_eq!(caught.len(), 1);
+    let c = caught[0];
+    assert_eq!([c.x_m, c.y_m, c.z_m], [0.25, h, z[1]]);
+}
+
+fn mc(j: &Juggle, noise: Noise, criteria: Criteria, throws: u64, seed: u64) -> MonteCarlo {
+    MonteCarlo::builder()
+        .noise(noise)
+        .criteria(criteria)
+        .throws(throws)
+        .seed(seed)
+        .build(j)
+        .unwrap()
+}
+
+fn points() -> Criteria {
+    // point balls: no collisions
+    Criteria::default().with_ball_radius_m(1e-6).unwrap()
+}
+
+/// The fraction of `k` one-throw trials that drop, against probability `p`, within 4
+/// binomial standard errors (a false alarm once in about 16 000 runs).
+fn assert_rate(failed: u64, k: u64, p: f64) {
+    let got = failed as f64 / k as f64;
+    let se = (p * (1.0 - p) / k as f64).sqrt();
+    assert!(
+        (got - p).abs() < 4.0 * se,
+        "simulated {got}, expected {p} ± {se}"
+    );
+}
+
+/// Azimuth noise alone turns the throw about the vertical through its throw point: the
+/// ball lands on the circle of radius R (the horizontal distance to the catch point)
+/// around it, 2R sin(|δφ|/2) from the catch point, so with reach r it drops when
+/// |δφ| > 2 asin(r/(2R)): P = 2Φ(-φ_c/σ_φ). Ideal flight, hands at depths ∓0.05 m,
+/// catches 0.1 m below, 40 000 one-throw trials; the flight time does not change.
+#[test]
+fn azimuth_noise_drops_at_the_reach_circle() {
+    let j = juggle("3", 0.25, 0.65, hands([-0.05, 0.05], -0.1), ideal());
+    let p = &j.plans()[0];
+    let r_h = (p.to_m[0] - p.from_m[0]).hypot(p.to_m[2] - p.from_m[2]);
+    let (reach, sigma_deg) = (0.05, 5.0f64);
+    let phi_c = 2.0 * (reach / (2.0 * r_h)).asin();
+    let want = 2.0 * normal_cdf(-phi_c / sigma_deg.to_radians());
+    let noise = Noise::default().with_sigma_azimuth_deg(sigma_deg).unwrap();
+    let criteria = points().with_reach_radius_m(reach).unwrap();
+    let k = 40_000;
+    let t = mc(&j, noise, criteria, 1, 77).run_trials(0..k, None);
+    assert_eq!(t.by_cause[Cause::Reach], t.failed());
+    assert_rate(t.failed(), k, want);
+    // every catch on time: the timing histogram is all zeros (1 ns quanta)
+    assert_eq!(t.timing.sd(), Some(0.0));
+}
+
+/// The flight to a catch height in the reach rule: with speed noise alone (ideal, catch
+/// 0.1 m below the throw, hands at depths ∓0.05 m) the ball flies along its planned
+/// direction to R(u) = u cos θ (u sin θ + √(u² sin²θ + 2 g·0.1))/g and drops when
+/// |R(u) - R₀| > r; R(u) rises with u, so P = Φ((u₋ - u₀)/σ) + 1 - Φ((u₊ - u₀)/σ) with
+/// R(u±) = R₀ ± r found by bisection. 40 000 one-throw trials.
+#[test]
+fn speed_noise_drops_where_the_range_to_the_catch_height_leaves_reach() {
+    let h = -0.1;
+    let j = juggle("3", 0.25, 0.65, hands([-0.05, 0.05], h), ideal());
+    let p = &j.plans()[0];
+    let (u0, th) = (p.speed_m_s, p.angle_deg.to_radians());
+    let range = |u: f64| {
+        let vy = u * th.sin();
+        u * th.cos() * (vy + (vy * vy - 2.0 * G * h).sqrt()) / G
+    };
+    let r0 = p.distance_m.abs();
+    assert!((range(u0) - r0).abs() < 1e-12);
+    let solve = |target: f64| {
+        let (mut lo, mut hi) = (0.0, 2.0 * u0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if range(mid) < target {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let (reach, sigma) = (0.04, 0.05);
+    let (um, up) = (solve(r0 - reach), solve(r0 + reach));
+    let want = normal_cdf((um - u0) / sigma) + 1.0 - normal_cdf((up - u0) / sigma);
+    let noise = Noise::default().with_sigma_speed_m_s(sigma).unwrap();
+    let criteria = points().with_reach_radius_m(reach).unwrap();
+    let k = 40_000;
+    let t = mc(&j, noise, criteria, 1, 78).run_trials(0..k, None);
+    assert_eq!(t.by_cause[Cause::Reach], t.failed());
+    assert_rate(t.failed(), k, want);
+}
+
+/// Collisions in 3D: a ball radius between half the exact closest approach of "3" in the
+/// plane (7.93 cm) and with hands at depths ∓0.1 m is a nominal collision in the plane
+/// and none in space (the run builds and its noiseless trials never fail).
+#[test]
+fn depth_separates_the_nominal_paths() {
+    let (b, r) = (0.25, 0.65);
+    let closest = |depth: [f64; 2]| {
+        let j = juggle("3", b, r, hands(depth, 0.0), ideal());
+        let f = j.plans()[0].flight_time_s;
+        let v = [
+            j.plans()[0].launch_velocity_m_s,
+            j.plans()[1].launch_velocity_m_s,
+        ];
+        let from = [j.plans()[0].from_m, j.plans()[1].from_m];
+        (j, exact_closest(b, f, v, from, 10.0))
+    };
+    let (flat, d_flat) = closest([0.0, 0.0]);
+    let (deep, d_deep) = closest([-0.1, 0.1]);
+    assert!(d_deep > d_flat + 1e-3, "{d_flat} {d_deep}");
+    let radius = 0.25 * (d_flat + d_deep);
+    let criteria = Criteria::default().with_ball_radius_m(radius).unwrap();
+    let e = MonteCarlo::builder()
+        .criteria(criteria)
+        .build(&flat)
+        .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            NoiseError::NominalFailure {
+                cause: Cause::Collision,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let t = mc(&deep, Noise::default(), criteria, 300, 1).run_trials(0..10, None);
+    assert_eq!(t.failed(), 0);
+}
+
+/// A 3D run: its parameters carry the catch height, the depths and the azimuth σ (and a
+/// planar run's do not, so its document is as it was); its shards merge into the whole
+/// run, it is the same on 1 and 2 threads, a planar shard is another run, and a sweep of
+/// the azimuth σ is the runs at its values.
+#[test]
+fn runs_in_space_are_runs() {
+    let j = juggle("3", 0.25, 0.65, hands([-0.05, 0.05], -0.05), ideal());
+    let noise = Noise::default()
+        .with_sigma_time_s(0.03)
+        .unwrap()
+        .with_sigma_speed_m_s(0.02)
+        .unwrap()
+        .with_sigma_azimuth_deg(2.0)
+        .unwrap();
+    let build = |threads| {
+        MonteCarlo::builder()
+            .noise(noise)
+            .criteria(Criteria::default().with_ball_radius_m(0.02).unwrap())
+            .trials(120)
+            .throws(200)
+            .seed(5)
+            .threads(Some(threads))
+            .build(&j)
+            .unwrap()
+    };
+    let mc = build(2);
+    let whole = mc.run(None).unwrap();
+    assert_eq!(whole, build(1).run(None).unwrap());
+    assert!(
+        whole.failed_trials > 0 && whole.failed_trials < 120,
+        "{}",
+        whole.failed_trials
+    );
+    let p = &whole.parameters;
+    assert_eq!(
+        (p.catch_height_m, p.depth_offset_m, p.sigma_azimuth_deg),
+        (-0.05, [-0.05, 0.05], 2.0)
+    );
+    let text = mc.run_shard(0, 2, None).unwrap().to_json();
+    for key in [
+        "\"catch_height_m\":-0.05",
+        "\"depth_offset_m\":[-0.05,0.05]",
+        "\"sigma_azimuth_deg\":2.0",
+    ] {
+        assert!(text.contains(key), "{key}");
+    }
+    let shards: Vec<Shard> = (0..3).map(|i| mc.run_shard(i, 3, None).unwrap()).collect();
+    assert_eq!(noise::merge(&shards).unwrap(), whole);
+    // the same noise in the plane is another run
+    let flat = juggle("3", 0.25, 0.65, Hands::default(), ideal());
+    let planar = MonteCarlo::builder()
+        .noise(noise)
+        .criteria(Criteria::default().with_ball_radius_m(0.02).unwrap())
+        .trials(120)
+        .throws(200)
+        .seed(5)
+        .build(&flat)
+        .unwrap();
+    let planar_text = planar.run_shard(2, 3, None).unwrap().to_json();
+    assert!(!planar_text.contains("catch_height_m") && !planar_text.contains("depth_offset_m"));
+    let mixed = [
+        shards[0].clone(),
+        shards[1].clone(),
+        planar.run_shard(2, 3, None).unwrap(),
+    ];
+    assert!(matches!(
+        noise::merge(&mixed),
+        Err(noise::MergeError::DifferentRuns { .. })
+    ));
+    // a sweep of σ_φ: each point is the run at that value
+    let values = [0.0, 4.0];
+    let sweep = mc.sweep(Level::SigmaAzimuth, &values, None).unwrap();
+    for (pt, &v) in sweep.sweep.points.iter().zip(&values) {
+        let run = MonteCarlo::builder()
+            .noise(noise.with_sigma_azimuth_deg(v).unwrap())
+            .criteria(Criteria::default().with_ball_radius_m(0.02).unwrap())
+            .trials(120)
+            .throws(200)
+            .seed(5)
+            .build(&j)
+            .unwrap()
+            .run(None)
+            .unwrap();
+        assert_eq!(
+            (pt.failed_trials, pt.mean_throws_to_failure),
+            (run.failed_trials, run.mean_throws_to_failure)
+        );
+    }
+    let v = serde_json::to_value(&sweep).unwrap();
+    assert_eq!(v["parameters"]["sigma_azimuth_deg"], "swept");
+    assert_eq!(serde_json::to_string(&sweep).unwrap(), v.to_string());
+}
+
+/// The azimuth σ is checked against its parameter's range: [0, 360] degrees.
+#[test]
+fn azimuth_sigma_is_checked() {
+    for bad in [-1e-9, 360.5, f64::NAN] {
+        let e = Noise::default().with_sigma_azimuth_deg(bad).unwrap_err();
+        assert_eq!(
+            (e.parameter, e.range),
+            (Param::SigmaAzimuth, Param::SigmaAzimuth.range())
+        );
+    }
+    let n = Noise::default().with_sigma_azimuth_deg(180.0).unwrap();
+    assert_eq!(n.sigma_azimuth_rad(), std::f64::consts::PI);
+    assert_eq!(
+        Noise::default()
+            .with_sigma_azimuth_deg(400.0)
+            .unwrap_err()
+            .to_string(),
+        "σ of the launch azimuth must be in [0, 360] degrees, got 400"
+    );
+}
+
+/// Space::aim is what plans the throws: the plan's launch re-flown with `Space::state`
+/// is at the catch point at T (ideal, hands in space), to 1e-12 m.
+#[test]
+fn plans_refly_in_space() {
+    let j = juggle("744", 0.25, 0.6, hands([0.06, -0.04], 0.05), ideal());
+    let space = Space::new(*j.model());
+    for p in j.plans().iter().filter(|p| p.value > 0) {
+        let l = j.launch_of(p).unwrap();
+        let s = space.state(&l, p.flight_time_s).unwrap();
+        let at = [
+            p.from_m[0] + s.position_m[0],
+            p.from_m[1] + s.position_m[1],
+            p.from_m[2] + s.position_m[2],
+        ];
+        assert!(norm(sub(at, p.to_m)) < 1e-12, "{}", p.label);
+        let planar: Launch = *l.planar();
+        assert_eq!(planar.speed_m_s(), p.speed_m_s);
+    }
+}
