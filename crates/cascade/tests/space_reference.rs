@@ -184,8 +184,8 @@ fn aims_3d_hit_the_target_and_match_the_reference() {
             num(&r, "v0_z_m_per_s"),
         ];
         let u0 = num(&r, "u0_m_per_s");
-        for i in 0..3 {
-            let e = rel(a.launch_velocity_m_s[i], want[i], u0);
+        for (i, (&got, &want)) in a.launch_velocity_m_s.iter().zip(&want).enumerate() {
+            let e = rel(got, want, u0);
             // closed forms within a few ulps; Newton to its own stopping rule
             assert!(
                 e < 1e-12,

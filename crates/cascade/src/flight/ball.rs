@@ -63,6 +63,21 @@ fn morrison_beyond_stokes(re: f64) -> f64 {
         + 0.25 * r6 / (1.0 + r6)
 }
 
+/// [`morrison_beyond_stokes`] β(Re) and Re·dβ/dRe, term by term: for each term
+/// f(x) of x = Re/c, Re·df/dRe = x f'(x), which stays finite as Re → 0 (where the third
+/// term's own slope, with x^-0.94, does not).
+fn morrison_beyond_stokes_with_slope(re: f64) -> (f64, f64) {
+    let (r5, rc, r6) = (re / 5.0, re / 2.63e5, re / 1e6);
+    let p5 = r5.powf(1.52);
+    let pc = rc.powf(0.06);
+    let c8 = rc.powf(8.0);
+    let beta = 2.6 * r5 / (1.0 + p5) + 0.411 * pc / (1.0 + c8) + 0.25 * r6 / (1.0 + r6);
+    let slope = 2.6 * r5 * (1.0 - 0.52 * p5) / ((1.0 + p5) * (1.0 + p5))
+        + 0.411 * pc * (0.06 * (1.0 + c8) - 8.0 * c8) / ((1.0 + c8) * (1.0 + c8))
+        + 0.25 * r6 / ((1.0 + r6) * (1.0 + r6));
+    (beta, slope)
+}
+
 /// Still air.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Air {
@@ -167,6 +182,26 @@ impl Ball {
                 let re = self.reynolds(air, speed_m_s);
                 k * (12.0 * air.viscosity_pa_s / (air.density_kg_m3 * self.radius_m)
                     + morrison_beyond_stokes(re) * speed_m_s)
+            }
+        }
+    }
+
+    /// The drag deceleration per unit velocity D(v) = b(v)·v (1/s) at speed v ≥ 0, as
+    /// [`Ball::drag_per_s`] gives it up to rounding, and its derivative dD/dv (1/m):
+    /// k (C_d + Re dC_d/dRe) v / v with k = ρA/(2m), the Stokes part's derivative being 0.
+    /// Finite for every v ≥ 0 (the variational equations of an aim need it).
+    pub(crate) fn drag_per_s_and_slope(&self, air: &Air, speed_m_s: f64) -> (f64, f64) {
+        let k = air.density_kg_m3 * self.area_m2() / (2.0 * self.mass_kg);
+        match self.drag {
+            DragCoefficient::Constant(cd) => (k * cd * speed_m_s, k * cd),
+            DragCoefficient::Morrison2013 => {
+                let re = self.reynolds(air, speed_m_s);
+                let (beta, re_slope) = morrison_beyond_stokes_with_slope(re);
+                (
+                    k * (12.0 * air.viscosity_pa_s / (air.density_kg_m3 * self.radius_m)
+                        + beta * speed_m_s),
+                    k * (beta + re_slope),
+                )
             }
         }
     }
@@ -287,6 +322,18 @@ impl FlightModel for BallDrag {
 
     fn ball_radius_m(&self) -> Option<f64> {
         Some(self.ball.radius_m)
+    }
+
+    fn drag_law(&self) -> Option<super::DragLaw> {
+        Some(match self.as_quadratic() {
+            Some(q) => super::DragLaw::Quadratic {
+                rate_per_m: q.rate_per_m(),
+            },
+            None => super::DragLaw::Ball {
+                ball: self.ball,
+                air: self.air,
+            },
+        })
     }
 
     fn state(&self, launch: &Launch, tau_s: f64) -> Result<State, FlightError> {

@@ -40,7 +40,7 @@ mod series;
 pub mod space;
 pub mod table;
 
-pub use aim::{Aim, AimAtSpeed};
+pub use aim::{Aim, AimAtSpeed, AimFailure, DragLaw, Sensitivity};
 pub use ball::{Air, Ball, BallDrag, DragCoefficient};
 pub use hodograph::Hodograph;
 pub use ideal::Ideal;
@@ -103,6 +103,21 @@ pub enum FlightError {
         model: &'static str,
         /// What it cannot do.
         what: &'static str,
+    },
+    /// No launch carries the ball from the release point to the target as asked (in the
+    /// flight time asked, or at the speed asked): the reason says why, with its numbers.
+    #[error("{}", self.aim_message())]
+    AimUnreachable {
+        /// The release point, m.
+        from_m: Vec3,
+        /// The target, m.
+        to_m: Vec3,
+        /// The flight time asked for, s (`None`: aiming at a given speed).
+        flight_time_s: Option<f64>,
+        /// The launch speed asked for, m/s (`None`: aiming in a given time).
+        speed_m_s: Option<f64>,
+        /// Why.
+        reason: AimFailure,
     },
     /// Every parameter is inside its range, but this combination of them cannot be
     /// computed to finite, physically consistent numbers by this model (an extreme
@@ -511,6 +526,13 @@ pub trait FlightModel: Send + Sync {
         })
     }
 
+    /// The model's drag law where its drag acts along the air-relative velocity u,
+    /// a = -g ŷ - D(abs(u)) u ([`DragLaw`]); `None` (the default) where the model does not
+    /// say. Aiming with drag ([`Space::aim`]) integrates the variational equations of it.
+    fn drag_law(&self) -> Option<DragLaw> {
+        None
+    }
+
     /// The flights of many launches to their catches into `out` (all three the same
     /// length), each exactly as [`FlightModel::flight_to`] gives it; models with a
     /// batched kernel override this.
@@ -717,6 +739,9 @@ impl FlightModel for Model {
     }
     fn feels_air(&self) -> bool {
         self.inner().feels_air()
+    }
+    fn drag_law(&self) -> Option<DragLaw> {
+        self.inner().drag_law()
     }
     fn flight_to(&self, launch: &Launch, catch: Catch) -> Result<PlanarFlight, FlightError> {
         self.inner().flight_to(launch, catch)

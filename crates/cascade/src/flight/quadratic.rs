@@ -401,6 +401,12 @@ impl FlightModel for QuadraticDrag {
         integrate_state(&self.rhs(), launch, check_tau(tau_s)?, self.settings)
     }
 
+    fn drag_law(&self) -> Option<super::DragLaw> {
+        Some(super::DragLaw::Quadratic {
+            rate_per_m: self.rate_per_m,
+        })
+    }
+
     /// Batched: oblique launches go through the hodograph's lockstep kernel (bit-identical
     /// to one at a time), vertical ones through the closed form.
     fn flights(&self, launches: &[Launch], out: &mut [Result<Flight, FlightError>]) {
