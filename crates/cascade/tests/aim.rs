@@ -168,10 +168,10 @@ fn newton_aims_match_the_40_digit_reference() {
         let a = s.aim(from, to, t).unwrap_or_else(|e| panic!("{name}: {e}"));
         let u0 = norm(want);
         // Straight up in the air's frame, the flight passes u = 0 at its apex, where
-        // b|u|u is C¹ only: the model's own flight is then off by ~6e-12 m (against the
-        // closed form), which the aim, hitting by that flight, inherits: 2e-12 there.
+        // b|u|u is C¹ only: the model's own flight is then off by up to ~6e-12 m
+        // (against the closed form), which the aim, hitting by that flight, inherits.
         let vertical = want[0] - wind[0] == 0.0 && want[2] - wind[2] == 0.0;
-        let tol = if vertical { 2e-12 } else { 1e-12 };
+        let tol = if vertical { 5e-12 } else { 1e-12 };
         let (e, i) = v0_error(a.launch_velocity_m_s, want, u0);
         assert!(e < tol, "{name}: v0[{i}] {e:e}");
         worst.0 = worst.0.max(e);
@@ -196,15 +196,18 @@ fn newton_aims_match_the_40_digit_reference() {
 }
 
 /// Aims of a ball with Morrison's Reynolds-dependent C_d (beanbag, air at 20 °C) against
-/// an independent 30-digit solution: Newton on v0 with a finite-difference Jacobian over
-/// mpmath.odefun flights of the same correlation (/tmp script, recorded here:
-/// a = -g ŷ - k (12μ/(ρr) + β(Re)|u|) u, k = ρπr²/(2m), β Morrison's C_d without 24/Re;
-/// residual < 1e-26 m). The ball's flights integrate at 1e-12 in SI units: v0 within
+/// an independent 20-digit solution: Newton on v0 with a forward-difference Jacobian
+/// (step 1e-9 relative) over mpmath.odefun flights at mp.dps = 20 of
+/// a = -g ŷ - k (12μ/(ρr) + β(Re)|u|)(v - w), k = ρπr²/(2m), Re = ρ|u|2r/μ, β Morrison's
+/// C_d without its 24/Re, u = v - w, until the miss was below 1e-17 m (5e-22 m reached). The ball's flights integrate at 1e-12 in SI units: v0 within
 /// 1e-11 of u0, re-flown within 1e-9 m.
 #[test]
 fn reynolds_ball_aims_match_an_independent_solution() {
     #[rustfmt::skip]
-    let cases: [(&str, Vec3, Vec3, Vec3, f64, Vec3); 0] = [];
+    let cases: [(&str, Vec3, Vec3, Vec3, f64, Vec3); 1] = [
+        ("juggling, wind", [1.0, 0.0, -0.5], [-0.2, 1.0, 0.0], [0.25, 0.9, 0.05], 0.8,
+         [0.5600882101858579279, 3.8067636711946940692, 0.065600872618182664128]),
+    ];
     let s0 = Space::new(reynolds_ball());
     for (name, wind, from, to, t, want) in cases {
         let s = s0.with_wind(wind).unwrap();
@@ -212,6 +215,10 @@ fn reynolds_ball_aims_match_an_independent_solution() {
         let u0 = norm(want);
         let (e, i) = v0_error(a.launch_velocity_m_s, want, u0);
         assert!(e < 1e-11, "{name}: v0[{i}] {e:e}");
+        eprintln!(
+            "Reynolds ball, {name}: v0 relative error {e:e}, miss {:e} m",
+            a.miss_m
+        );
         assert!(a.miss_m < 1e-9, "{name}: misses by {:e} m", a.miss_m);
     }
 }
@@ -236,9 +243,8 @@ fn ideal_launches_at_a_speed_match_the_closed_form() {
         let d = dx.hypot(dz);
         let disc = u.powi(4) - G * (G * d * d + 2.0 * dy * u * u);
         let hi = (u * u + disc.sqrt()) / (G * d);
-        let lo =
-            G * d / (u * u + disc.sqrt()) * (1.0 + 2.0 * dy * u * u / (G * d * d)).max(0.0) * 0.0
-                + (u * u - disc.sqrt()) / (G * d);
+        // (u² - sqrt(disc))/(g d) without the cancellation
+        let lo = (G * d * d + 2.0 * dy * u * u) / (d * (u * u + disc.sqrt()));
         let got = s.aim_at_speed(from, to, u).unwrap();
         assert_eq!(got.len(), 2, "{to:?}");
         let az = dz.atan2(dx).to_degrees().rem_euclid(360.0);
@@ -461,6 +467,25 @@ fn unreachable_targets_say_why() {
         msg.contains("it needs a launch speed of at least 1.0369"),
         "{msg}"
     );
+    // 1 m away in 10 s against b = 0.5: even thrown straight up at the largest speed,
+    // 1e5 m/s, the ball is down after (v/g)(atan q + asinh q)/q = 5.55 s
+    // (q = v sqrt(b/g)); Newton's steps ask for more
+    let e = quad.aim([0.0; 3], [1.0, 0.0, 0.0], 10.0).unwrap_err();
+    let msg = e.to_string();
+    let AimFailure::NotConverged {
+        asked_speed_m_s: Some(asked),
+        ..
+    } = reason(e)
+    else {
+        panic!("{msg}")
+    };
+    let q = 1e5 * (0.5f64 / G).sqrt();
+    assert!(1e5 / G * (q.atan() + q.asinh()) / q < 5.6);
+    assert!(asked > 1e5, "{msg}");
+    assert!(
+        msg.contains("its steps ask for launch speeds up to"),
+        "{msg}"
+    );
     // too slow: 10 m level at 5 m/s needs sqrt(g·10) at T = sqrt(20/g)
     let e = ideal
         .aim_at_speed([0.0, 1.0, 0.0], [10.0, 1.0, 0.0], 5.0)
@@ -572,8 +597,9 @@ fn juggling_aims_converge_in_two_steps() {
 /// straight up (in the air's frame) and caught on the way down, against the vertical
 /// closed form (quadratic drag: T = (v/g)(atan q + asinh q)/q, q = v sqrt(b/g), solved
 /// for v by mpmath at 40 digits: 4.4301344187859668831 m/s for b = 0.0078 in 0.9 s),
-/// to 2e-12: the flight passes through u = 0 at its apex, where b|u|u is only C¹ and the
-/// integrator's own error (which the aim's re-flown miss inherits) is ~1e-12.
+/// to 5e-12: the flight passes through u = 0 at its apex, where b|u|u is only C¹, and
+/// there the model's own flight (which the aim hits by) is off and jumps with the launch
+/// by up to ~6e-12 m, 1.5e-12 of the launch speed per 0.4 s/m of ∂y/∂v0.
 #[test]
 fn vertical_aims_are_thrown_straight_up() {
     let s = Space::new(quadratic(G, 0.0078));
@@ -581,11 +607,12 @@ fn vertical_aims_are_thrown_straight_up() {
     let a = s.aim(p, p, 0.9).unwrap();
     let v = 4.430_134_418_785_966_883_1;
     assert!(
-        rel(a.launch_velocity_m_s[1], v, v) < 2e-12,
+        rel(a.launch_velocity_m_s[1], v, v) < 5e-12,
         "{:?}",
         a.launch_velocity_m_s
     );
     assert!(a.launch_velocity_m_s[0].abs() < 1e-15 && a.launch_velocity_m_s[2].abs() < 1e-15);
     assert_eq!(a.elevation_deg, 90.0);
-    assert!(a.miss_m < 1e-12);
+    // Newton stops at those jumps (4.4e-12 m here)
+    assert!(a.miss_m < 1e-11, "{a:?}");
 }

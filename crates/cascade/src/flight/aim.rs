@@ -104,6 +104,11 @@ pub enum AimFailure {
         iterations: u32,
         /// The smallest re-flown miss reached, m.
         miss_m: f64,
+        /// The fastest launch (relative to the air) a Newton step asked for, m/s, where
+        /// that is beyond the launch speed's range: then the target most likely needs it
+        /// (a long flight against strong drag must climb high, and the height grows only
+        /// like ln(speed)).
+        asked_speed_m_s: Option<f64>,
     },
 }
 
@@ -149,9 +154,19 @@ impl FlightError {
                 n(least_speed_m_s),
                 n(flight_time_s)
             ),
-            AimFailure::NotConverged { iterations, miss_m } => format!(
-                "Newton's method did not converge in {iterations} steps (it still misses by {} m)",
-                n(miss_m)
+            AimFailure::NotConverged {
+                iterations,
+                miss_m,
+                asked_speed_m_s,
+            } => format!(
+                "Newton's method did not converge in {iterations} steps (it still misses by {} m){}",
+                n(miss_m),
+                asked_speed_m_s
+                    .map(|u| format!(
+                        ": its steps ask for launch speeds up to {} m/s, and a launch speed must be {range}",
+                        n(u)
+                    ))
+                    .unwrap_or_default()
             ),
         };
         format!(
@@ -362,7 +377,13 @@ pub(crate) fn start(law: &DragLaw, g: f64, t: f64, d: f64, rise: f64) -> [f64; 2
         0.5 * (v * r + ash)
     };
     let gt = g * t;
-    let mean = ((f(c) - f(c - gt)) / gt).max(a.hypot(c).min(a.hypot(c - gt)));
+    let mean = (f(c) - f(c - gt)) / gt;
+    // (only a start: a mean lost to rounding falls back to the launch speed)
+    let mean = if mean.is_finite() && mean > 0.0 {
+        mean
+    } else {
+        a.hypot(c)
+    };
     let (lam, _) = law.rate_and_slope(mean);
     match LinearDrag::new(g, lam.clamp(0.0, Param::LinearDrag.range().max)) {
         Ok(lin) => match (
@@ -535,8 +556,15 @@ impl<M: FlightModel> Space<M> {
         };
         let scale = |p: [f64; 2]| p[0].hypot(p[1]) * t + 0.5 * g * t * t;
         let jac_settings = tolerance(JACOBIAN_TOL);
-        let not_converged =
-            |iterations, miss_m| unreachable(AimFailure::NotConverged { iterations, miss_m });
+        let max_speed = Param::LaunchSpeed.range().max;
+        let mut asked: Option<f64> = None;
+        let not_converged = |iterations, miss_m, asked_speed_m_s| {
+            unreachable(AimFailure::NotConverged {
+                iterations,
+                miss_m,
+                asked_speed_m_s,
+            })
+        };
         // The first step from the variational flight's own end point: its error
         // (~FIRST_STEP_TOL) is far below the start's, so the step is as good as from the
         // model's flight, and one flight is saved. Kept if it shrinks the miss.
@@ -559,14 +587,19 @@ impl<M: FlightModel> Space<M> {
         };
         while miss > MISS_TOL * scale(p) {
             if iterations == MAX_ITERATIONS || !miss.is_finite() {
-                return Err(not_converged(iterations, miss));
+                return Err(not_converged(iterations, miss, asked));
             }
             iterations += 1;
             let j = law.sensitivity_of(g, p, t, jac_settings)?.jacobian;
             let r = [e[0] * pl.dir[0] + e[2] * pl.dir[1], e[1]];
             let Some(step) = newton_step(&j, r) else {
-                return Err(not_converged(iterations, miss));
+                return Err(not_converged(iterations, miss, asked));
             };
+            let full = [p[0] + step[0], p[1] + step[1]];
+            let speed = norm(self.ground(pl, full)).max(full[0].hypot(full[1]));
+            if speed > max_speed {
+                asked = Some(asked.map_or(speed, |a| a.max(speed)));
+            }
             // halve a step that does not shrink the miss
             let mut alpha = 1.0;
             loop {
@@ -582,7 +615,7 @@ impl<M: FlightModel> Space<M> {
                     if miss <= MISS_FLOOR * scale(p) {
                         return Ok((self.ground(pl, p), miss, iterations));
                     }
-                    return Err(not_converged(iterations, miss));
+                    return Err(not_converged(iterations, miss, asked));
                 }
                 alpha *= 0.5;
             }
@@ -652,7 +685,8 @@ impl<M: FlightModel> Space<M> {
         too_slow: impl Fn(f64, f64) -> FlightError,
     ) -> Result<Vec<f64>, FlightError> {
         let g = self.model().gravity_m_s2();
-        // ln(U(T)/u0), a needed speed outside the range counted as that speed
+        // ln(U(T)/u0), a needed speed outside the range counted as that speed (and so the
+        // speed a Newton that did not converge asked for beyond the range)
         let reach = norm([
             to_m[0] - from_m[0],
             to_m[1] - from_m[1],
@@ -668,7 +702,12 @@ impl<M: FlightModel> Space<M> {
             let u = match self.aim(from_m, to_m, t) {
                 Ok(a) => a.speed_m_s,
                 Err(FlightError::AimUnreachable {
-                    reason: AimFailure::NeedsSpeed { speed_m_s, .. },
+                    reason:
+                        AimFailure::NeedsSpeed { speed_m_s, .. }
+                        | AimFailure::NotConverged {
+                            asked_speed_m_s: Some(speed_m_s),
+                            ..
+                        },
                     ..
                 }) => speed_m_s,
                 Err(e) => return Err(e),
@@ -710,20 +749,31 @@ impl<M: FlightModel> Space<M> {
                 step *= 2.0;
             }
             let Some((x, fx)) = far else { continue };
-            let root = Bracket::new(near, x)
-                .with_values(f_near, fx)
-                .solve(|x| f(x).unwrap_or(f64::NAN))
-                .ok_or(FlightError::AimUnreachable {
-                    from_m,
-                    to_m,
-                    flight_time_s: None,
-                    speed_m_s: Some(u0),
-                    reason: AimFailure::NotConverged {
-                        iterations: 0,
-                        miss_m: f64::NAN,
-                    },
-                })?;
-            times.push(root.x.exp());
+            let mut failed = None;
+            let root = Bracket::new(near, x).with_values(f_near, fx).solve(|x| {
+                f(x).unwrap_or_else(|e| {
+                    failed.get_or_insert(e);
+                    f64::NAN
+                })
+            });
+            match (root, failed) {
+                (_, Some(e)) => return Err(e),
+                (Some(root), None) => times.push(root.x.exp()),
+                // (a bracket of finite values of opposite signs always has a root)
+                (None, None) => {
+                    return Err(FlightError::AimUnreachable {
+                        from_m,
+                        to_m,
+                        flight_time_s: None,
+                        speed_m_s: Some(u0),
+                        reason: AimFailure::NotConverged {
+                            iterations: 0,
+                            miss_m: f64::INFINITY,
+                            asked_speed_m_s: None,
+                        },
+                    })
+                }
+            }
         }
         Ok(times)
     }
