@@ -204,9 +204,12 @@ fn newton_aims_match_the_40_digit_reference() {
 #[test]
 fn reynolds_ball_aims_match_an_independent_solution() {
     #[rustfmt::skip]
-    let cases: [(&str, Vec3, Vec3, Vec3, f64, Vec3); 1] = [
+    let cases: [(&str, Vec3, Vec3, Vec3, f64, Vec3); 2] = [
         ("juggling, wind", [1.0, 0.0, -0.5], [-0.2, 1.0, 0.0], [0.25, 0.9, 0.05], 0.8,
          [0.5600882101858579279, 3.8067636711946940692, 0.065600872618182664128]),
+        // 25 m at 20 m/s: Re = 8.6e4 at the launch, on Morrison's subcritical plateau
+        ("fast, long", [0.0; 3], [0.0, 1.5, 0.0], [25.0, 1.0, 4.0], 1.5,
+         [18.266590654049978556, 7.2366077211897215074, 2.9226545046479965689]),
     ];
     let s0 = Space::new(reynolds_ball());
     for (name, wind, from, to, t, want) in cases {
