@@ -2,9 +2,14 @@
 //!
 //! `single_*` time one flight summary; `batch_*` fly 100 000 launches spread over juggling
 //! speeds (2-8 m/s) and angles (40°-85°) on all cores with rayon, so the reported time
-//! divided by 1e5 is the cost per flight with both cores busy.
+//! divided by 1e5 is the cost per flight with both cores busy. `batch_wind_*` fly the
+//! same launches in space ([`Space::flights`], chunks of 1024) under quadratic drag with a
+//! wind: a horizontal one (each flight is the hodograph's in the air's frame) and a
+//! vertical one (the integrator, whose catch condition the updraft moves).
 
-use cascade::flight::{FlightModel, Ideal, LinearDrag, QuadraticDrag, QuadraticMethod};
+use cascade::flight::{
+    Flight3, FlightModel, Ideal, Launch3, LinearDrag, QuadraticDrag, QuadraticMethod, Space,
+};
 use cascade::integrate::Settings;
 use divan::{black_box, Bencher};
 use rayon::prelude::*;
@@ -111,4 +116,41 @@ fn batch_quadratic_integrator_1e11(b: Bencher) {
             Settings::default().with_tolerance(1e-11, 1e-11).unwrap(),
         )),
     );
+}
+
+/// 100 000 flights in space under a wind, through [`Space::flights`] in chunks of 1024 on
+/// all cores, caught at `catch_height_m`.
+fn batch_wind(bencher: Bencher, wind: [f64; 3], catch_height_m: f64) {
+    let space = Space::new(quadratic()).with_wind(wind).unwrap();
+    let throws: Vec<(Launch3, f64)> = launches(BATCH)
+        .into_iter()
+        .map(|l| (Launch3::planar_throw(l), catch_height_m))
+        .collect();
+    bencher
+        .counter(divan::counter::ItemsCount::new(BATCH))
+        .bench(|| {
+            throws
+                .par_chunks(1024)
+                .map(|c| {
+                    let mut out = vec![Ok(Flight3::default()); c.len()];
+                    space.flights(black_box(c), &mut out);
+                    out.iter()
+                        .map(|f| f.as_ref().unwrap().flight_time_s)
+                        .sum::<f64>()
+                })
+                .sum::<f64>()
+        });
+}
+
+/// A cross-wind of (2, 0, 1) m/s: the hodograph in the air's frame. Caught at release
+/// height: the hodograph's catch heights are its own benchmark's (hodograph_batch.rs).
+#[divan::bench(sample_count = 20)]
+fn batch_wind_horizontal(b: Bencher) {
+    batch_wind(b, [2.0, 0.0, 1.0], 0.0);
+}
+
+/// An updraft of 1 m/s with a cross-wind, caught 0.2 m below the release: the integrator.
+#[divan::bench(sample_count = 20)]
+fn batch_wind_vertical(b: Bencher) {
+    batch_wind(b, [1.0, 1.0, 0.5], -0.2);
 }

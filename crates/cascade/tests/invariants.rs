@@ -2,9 +2,13 @@
 //! independent closed form or a numerical method that shares no code with the model:
 //! energy is conserved in vacuum, drag shortens and lowers every flight, the linear model
 //! tends to the ideal one as λ → 0, its Lambert-W flight time is a root of y(τ) found by
-//! bisection, and its closed-form state matches the integrator.
+//! bisection, and its closed-form state matches the integrator; every flight to a catch
+//! height under an updraft ends where the model's own trajectory is at that height.
 
-use cascade::flight::{FlightModel, Ideal, Launch, LinearDrag};
+use cascade::flight::{
+    Air, Ball, BallDrag, Catch, DragCoefficient, FlightError, FlightModel, Ideal, Launch,
+    LinearDrag, QuadraticDrag, QuadraticMethod,
+};
 use cascade::integrate::{integrate, Settings};
 use proptest::prelude::*;
 
@@ -158,6 +162,74 @@ proptest! {
         prop_assert!(d.apex_height_m < i.apex_height_m);
         prop_assert!(d.range_m < i.range_m);
         prop_assert!(d.landing_angle_rad > l.angle_rad());
+    }
+}
+
+/// A model for [`every_flight_to_a_catch_lands_on_its_trajectory`]: linear, quadratic
+/// by each method, or the physical ball with C_d(Re).
+fn catch_model(kind: u8, g: f64, drag: f64) -> Option<Box<dyn FlightModel>> {
+    Some(match kind {
+        0 => Box::new(LinearDrag::new(g, drag).ok()?),
+        1 => Box::new(QuadraticDrag::new(g, drag).ok()?),
+        2 => Box::new(
+            QuadraticDrag::new(g, drag)
+                .ok()?
+                .with_method(QuadraticMethod::Integrator(Settings::default())),
+        ),
+        _ => Box::new(
+            BallDrag::new(
+                g,
+                Ball::BEANBAG.with_drag(DragCoefficient::Morrison2013),
+                Air::AT_20C,
+            )
+            .ok()?,
+        ),
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(600))]
+
+    /// Any launch direction, catch height and updraft, over wide scales: the flight is
+    /// refused with a typed error (never a panic), or it ends where the model's own
+    /// trajectory ([`FlightModel::state`]: closed form for linear drag, an SI integration
+    /// from the launch otherwise, which shares nothing with the flight's search) is at
+    /// the catch height while descending, within 1e-8 of the flight's own scale
+    /// (max of the drop, the apex, u0 T). The batched `flights_to` gives the same.
+    #[test]
+    fn every_flight_to_a_catch_lands_on_its_trajectory(
+        kind in 0u8..4,
+        log_g in -1.0f64..2.0,
+        log_drag in -6.0f64..0.5,
+        speed in 0.1f64..40.0,
+        angle in -89.9f64..90.0,
+        h in -50.0f64..5.0,
+        w in prop::sample::select(vec![0.0, 0.5, -2.0, 5.0, 20.0, 200.0]),
+    ) {
+        let g = 10f64.powf(log_g);
+        let Some(m) = catch_model(kind, g, 10f64.powf(log_drag)) else { return Ok(()) };
+        let l = Launch::elevated_degrees(speed, angle).unwrap();
+        let c = Catch { height_m: h, updraft_m_s: w };
+        let got = m.flight_to(&l, c);
+        let mut batch = [Err(FlightError::NoLanding { searched_s: 0.0 })];
+        m.flights_to(&[l], &[c], &mut batch);
+        prop_assert_eq!(&batch[0], &got);
+        let f = match got {
+            Ok(f) => f,
+            Err(e) => {
+                // typed, and the message names a value
+                prop_assert!(!e.to_string().is_empty());
+                return Ok(());
+            }
+        };
+        prop_assert!(f.flight_time_s > 0.0 && f.flight_time_s.is_finite());
+        let Ok(s) = m.state(&l, f.flight_time_s) else { return Ok(()) };
+        let scale = h.abs().max(f.apex_height_m.unwrap_or(0.0)).max(speed * f.flight_time_s);
+        let ground = s.y_m + w * f.flight_time_s;
+        prop_assert!((ground - h).abs() <= 1e-8 * scale, "{} at T: {ground} vs {h} ({f:?})", m.name());
+        prop_assert!((s.x_m - f.distance_m).abs() <= 1e-8 * scale, "{}: x {} vs {}", m.name(), s.x_m, f.distance_m);
+        prop_assert!((s.vy_m_s - f.landing_vy_m_s).abs() <= 1e-8 * speed.max(f.landing_vy_m_s.abs()));
+        prop_assert!(s.vy_m_s + w <= 1e-8 * speed, "rising at the catch");
     }
 }
 

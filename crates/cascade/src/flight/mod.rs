@@ -13,6 +13,14 @@
 //! | quadratic drag F = -mb·abs(v)v | [`QuadraticDrag`] | eqs. (20)-(25) | hodograph quadrature, or the integrator |
 //! | a physical ball | [`BallDrag`] | b = ρ C_d A / (2m), C_d(Re) | as quadratic, or the integrator |
 //!
+//! To any catch height, at any elevation and with an updraft ([`FlightModel::flight_to`],
+//! which every flight in [`Space`] comes down to), each model chooses the method that
+//! keeps its accuracy: ideal and linear drag stay closed form (linear: Lambert W at
+//! release height, else Newton on the closed-form height, full precision for weak
+//! drag); quadratic drag flies the hodograph without updraft inside
+//! [`Hodograph::applies`], the vertical closed forms for vx = 0, and the integrator
+//! otherwise; a physical ball with C_d(Re) is always integrated.
+//!
 //! A new model is one type implementing [`FlightModel`] (closed forms for the inverse
 //! problems are optional methods) and one variant of [`Model`]; design, stability,
 //! patterns and the Monte Carlo take any `FlightModel`.

@@ -10,11 +10,27 @@
 //! - [`QuadraticMethod::Hodograph`] (default, fast): quadrature in the velocity's
 //!   inclination, see [`Hodograph`];
 //! - [`QuadraticMethod::Integrator`]: the Dormand-Prince 8(5,3) integrator with events
-//!   at vy = 0 (apex) and y = 0 on the way down (landing).
+//!   at the apex and at the catch height on the way down.
 //!
 //! A vertical launch (θ = 90°) has a closed form, used by both: with q = v0 sqrt(b/g),
 //! t_apex = (v0/g) atan(q)/q, H = (v0²/2g) ln(1 + q²)/q², the fall takes
-//! (v0/g) asinh(q)/q, and the landing speed is v0/sqrt(1 + q²).
+//! (v0/g) asinh(q)/q, and the landing speed is v0/sqrt(1 + q²). To another catch height,
+//! and for a launch straight down, the fall from the apex (or from the launch) is
+//! [`vertical_descent`]'s closed form, below or above the terminal speed.
+//!
+//! Which method flies a flight to a catch ([`FlightModel::flight_to`], the model chooses):
+//!
+//! | launch (air-relative) and catch | method |
+//! |---|---|
+//! | vx > 0, no updraft, inside [`Hodograph::applies`], hodograph method | the hodograph |
+//! | vx = 0, no updraft | the vertical closed forms |
+//! | everything else: an updraft, outside the hodograph's domain, the integrator method | the integrator |
+//!
+//! The integrator flies the air-frame state (x, Y, ux, uy) with Y' = uy + updraft (the
+//! ground height), in the flight's own units ([`Units`]: the horizontal components in
+//! the horizontal launch speed's scale, so a near-vertical throw's range keeps the
+//! relative tolerance), with the fast stage kernel; it searches for the catch for a
+//! proven bound on its time ([`search_time_s`]).
 //!
 //! Valid for a smooth ball at Reynolds numbers where C_d is nearly constant
 //! (about 1e3 < Re < 2e5 for a sphere); see [`BallDrag`](super::BallDrag) for C_d(Re).
@@ -25,7 +41,7 @@ use super::{
     Launch, PlanarFlight, State,
 };
 use crate::integrate::coefficients as co;
-use crate::integrate::{Direction, Dop853, IntegrateError, OdeSystem, Settings};
+use crate::integrate::{Crossing, Direction, Dop853, IntegrateError, OdeSystem, Settings};
 
 /// How the quadratic-drag flight is computed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -328,6 +344,16 @@ struct ScaledFlight {
     land: [f64; 4],
 }
 
+/// How long to search for a catch ([`search_time_s`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Search {
+    /// The catch, if any, comes within this time, s.
+    pub time_s: f64,
+    /// Once the ball stops descending (ground frame) it never descends again (an updraft
+    /// beyond its terminal speed): the search may stop there.
+    pub stops_for_good: bool,
+}
+
 /// Bounds on a drag law, for the search time ([`search_time_s`]): the drag deceleration
 /// per unit air speed d(s) (1/s, the acceleration is -d(|u|) u) lies between
 /// `lin_lo + quad_lo s` and `lin_hi + quad_hi s` at every air speed s.
@@ -410,7 +436,8 @@ impl DragBounds {
 ///    dσ/dt ≤ g - (lin_lo + quad_lo σ) σ (|u| ≥ σ), σ never rises above the terminal speed
 ///    v_hi of that lower bound, and above w it falls at least at the rate
 ///    ψ(w) = (lin_lo + quad_lo w) w - g > 0: a ball at σ₀ ≤ w never descends, one at
-///    σ₀ > w stops descending within (σ₀ - w)/ψ(w). Between the two terminal speeds
+///    σ₀ > w stops descending within (σ₀ - w)/ψ(w), and for good (σ cannot pass w
+///    again), so the search also ends where it stops. Between the two terminal speeds
 ///    (only a band of rounding for quadratic drag, whose bounds coincide) nothing is
 ///    proven, and a thousand times the time scale of the fall is searched.
 ///
@@ -421,7 +448,7 @@ pub(crate) fn search_time_s(
     vy: f64,
     catch: Catch,
     drag: DragBounds,
-) -> Option<f64> {
+) -> Option<Search> {
     let (h, w) = (catch.height_m, catch.updraft_m_s);
     let rise = vy.max(0.0);
     let t1 = rise / g;
@@ -436,9 +463,15 @@ pub(crate) fn search_time_s(
             if sigma0 <= w {
                 return None;
             }
-            return Some(pad(t1 + (sigma0 - w) / psi));
+            return Some(Search {
+                time_s: pad(t1 + (sigma0 - w) / psi),
+                stops_for_good: true,
+            });
         }
-        return Some(pad(t1 + 1e3 * (sigma0 + w + v_term.min(w)) / g));
+        return Some(Search {
+            time_s: pad(t1 + 1e3 * (sigma0 + w + v_term.min(w)) / g),
+            stops_for_good: false,
+        });
     }
     // 2. the fall at the guaranteed descent speed σ*: the root of Φ(τ) = d
     let fall = |sigma: f64, d: f64| -> f64 {
@@ -489,7 +522,10 @@ pub(crate) fn search_time_s(
         // (one of the two always exists below the terminal speed)
         (a, b) => a.or(b).unwrap_or(f64::INFINITY),
     };
-    Some(if t.is_finite() { pad(t) } else { f64::INFINITY })
+    Some(Search {
+        time_s: if t.is_finite() { pad(t) } else { f64::INFINITY },
+        stops_for_good: false,
+    })
 }
 
 /// The ideal time to the catch in the ground frame (launch vy + w), or else 2u0/g: the
@@ -515,21 +551,22 @@ fn time_scale_s(launch: &Launch, g: f64, catch: Catch) -> f64 {
 /// air-frame system `sys` already in the flight's `units` (with `g_scaled` its gravity
 /// there): the apex is the event u_y = -w (falling; only for a throw that starts upward
 /// in the ground frame), the catch the event Y = h (falling) with Y' = u_y + w. The
-/// search lasts `search_s` ([`search_time_s`]); a catch not found by then, or past the
-/// integrator's step limit, is [`FlightError::NoCatch`].
+/// search lasts as long as `search` says ([`search_time_s`]); a catch not found by then,
+/// or past the integrator's step limit, or (where the search allows) once the ball has
+/// stopped descending, is [`FlightError::NoCatch`].
 fn fly_scaled<S: OdeSystem<[f64; 4]>>(
     sys: &S,
     units: Units,
     launch: &Launch,
     catch: Catch,
     g: f64,
-    search_s: f64,
+    search: Search,
     settings: Settings,
 ) -> Result<PlanarFlight, FlightError> {
     let (ts, v) = (units.time_s, units.speed_m_s);
     let (w, h) = (catch.updraft_m_s / v, catch.height_m / units.length_m);
     let t_scale = time_scale_s(launch, g, catch) / ts;
-    let t_end = search_s / ts;
+    let t_end = search.time_s / ts;
     let settings = units.settings(settings).capped_max_step(0.25 * t_scale);
     // First step from the flight's own time scale (a twentieth of the ideal flight at
     // 1e-11, scaled as tol^(1/8) like the steps themselves) instead of the generic
@@ -566,10 +603,33 @@ fn fly_scaled<S: OdeSystem<[f64; 4]>>(
     } else {
         None
     };
-    let (time, land) = rk
-        .advance_to_crossing(1, h, Direction::Falling, t_end)
-        .map_err(searched)?
-        .ok_or_else(|| no_catch(t_end))?;
+    let (time, land) = if search.stops_for_good {
+        // step by step, until the catch or the end of the descent
+        let mut watch = rk
+            .watch(
+                Crossing {
+                    component: 1,
+                    value: h,
+                },
+                Direction::Falling,
+            )
+            .map_err(searched)?;
+        loop {
+            if rk.t() >= t_end || rk.y()[3] + w >= 0.0 {
+                return Err(no_catch(rk.t()));
+            }
+            if let Some(te) = rk
+                .step_watching(&mut watch, t_end - rk.t())
+                .map_err(searched)?
+            {
+                break (te, rk.event_state(&watch, te));
+            }
+        }
+    } else {
+        rk.advance_to_crossing(1, h, Direction::Falling, t_end)
+            .map_err(searched)?
+            .ok_or_else(|| no_catch(t_end))?
+    };
     Ok(units.flight(ScaledFlight { time, apex, land }))
 }
 
