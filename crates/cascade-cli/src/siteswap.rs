@@ -292,10 +292,8 @@ pub fn juggle_error(e: JuggleError, timing: &Timing) -> UserError {
             hand,
             source,
         } => UserError(format!(
-            "throw {value} from hand {hand}: {source}; the flight is {value} × --beat {} s - dwell {} s long \
-             and goes from the hand's throw point to the catching hand's catch point (--hand-separation, \
-             --catch-offset, --catch-height, --depth-offset): a shorter --beat, a longer dwell, nearer \
-             points or weaker drag may fly it",
+            "throw {value} from hand {hand}: {source}; it flies {value} × --beat {} s - dwell {} s \
+             between the points of --hand-separation, --catch-offset, --catch-height, --depth-offset",
             timing.beat_s(),
             timing.dwell_s()
         )),

@@ -167,6 +167,32 @@ fn ideal_aims_are_the_closed_form() {
     assert!(v["apex_height_m"].is_null() && v["apex_m"].is_null());
 }
 
+/// A catch above the release is made on the way down: without air the aimed ball is at
+/// the catch point at T with v_y(T) = h/T - gT/2, falling only for h < gT²/2 (2.758 m
+/// for the 0.75 s of a 3 at b = 0.25 s without dwell): 2.7 m is planned, 2.8 m refused
+/// with the reason.
+#[test]
+fn catches_above_are_made_falling() {
+    let t: f64 = 0.75;
+    assert!(2.7 < 0.5 * G * t * t && 0.5 * G * t * t < 2.8);
+    let plan = |h: f64| {
+        Juggle::new(
+            ValidSiteswap::parse("3").unwrap(),
+            Timing::new(0.25, Dwell::Seconds(0.0)).unwrap(),
+            hands([0.0, 0.0], h),
+            ideal(),
+        )
+    };
+    let j = plan(2.7).unwrap();
+    assert_eq!(j.plans()[0].to_m[1], 2.7);
+    let e = plan(2.8).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("is still rising there, and a hand catches a falling ball"),
+        "{e}"
+    );
+}
+
 /// Linear drag: x(T) = v0 (1 - e^{-λT})/λ horizontally and
 /// y(T) = (v0y + g/λ)(1 - e^{-λT})/λ - gT/λ (paper eqs. 31-34, per component): every
 /// aimed launch of "(4,2x)*" with depth offsets lands on its catch point at T, to

@@ -540,8 +540,18 @@ fn aimed<M: FlightModel>(
     to: Vec3,
     t: f64,
 ) -> Result<Aimed, DesignError> {
+    let n = crate::param::short_number;
+    let what = || format!("a flight time of {} s from {from:?} to {to:?} m", n(t));
     let go = || -> Result<Aimed, AimError> {
         let launch = aim(space, from, to, t)?;
+        if space.state(&launch, t)?.velocity_m_s[1] >= 0.0 {
+            return Err(AimError::Design(DesignError::Unreachable {
+                what: what(),
+                why: "the ball that gets there in that time is still rising there, and a \
+                      hand catches a falling ball"
+                    .into(),
+            }));
+        }
         let f = space.flight(&launch, to[1] - from[1])?;
         let apex_m = match f.apex_time_s {
             Some(ta) => {
@@ -573,9 +583,8 @@ fn aimed<M: FlightModel>(
     if a.residual <= MAX_RESIDUAL {
         return Ok(a);
     }
-    let n = crate::param::short_number;
     Err(DesignError::Unreachable {
-        what: format!("a flight time of {} s from {from:?} to {to:?} m", n(t)),
+        what: what(),
         why: format!("the launch found misses it by {} (relative)", n(a.residual)),
     })
 }
