@@ -44,7 +44,10 @@ pub const FLAGS: &[(Param, &str)] = &[
     (Param::SampleStep, "--step"),
     (Param::Cycles, "--cycles"),
     (Param::Periods, "--periods"),
+    (Param::Azimuth, "--azimuth"),
     (Param::CatchHeight, "--catch-height"),
+    (Param::Position, "--from"),
+    (Param::Wind, "--wind"),
     (Param::DepthOffset, "--depth-offset"),
     (Param::SigmaAzimuth, "--sigma-azimuth"),
 ];

@@ -18,10 +18,11 @@
 //! Press 2013, and "Data correlation for drag coefficient for sphere" (Michigan Tech,
 //! 2016). Juggling balls fly at Re ≈ 1e4-5e4, on the subcritical plateau C_d ≈ 0.4-0.5.
 
-use super::quadratic::{integrate_flight, integrate_state};
+use super::quadratic::{as_flight, integrate_flight_to, integrate_state, DragBounds};
+use super::space::sane_flight_to;
 use super::{
-    check_gravity, check_tau, sane_flight, Flight, FlightError, FlightModel, Launch, QuadraticDrag,
-    QuadraticMethod, State,
+    check_gravity, check_tau, sane_flight, Catch, Flight, FlightError, FlightModel, Launch,
+    PlanarFlight, QuadraticDrag, QuadraticMethod, State,
 };
 use crate::integrate::{OdeSystem, Settings};
 use crate::param::Param;
@@ -51,6 +52,11 @@ pub fn morrison_2013(re: f64) -> f64 {
     24.0 / re + morrison_beyond_stokes(re)
 }
 
+/// An upper bound of [`morrison_beyond_stokes`] over every Re ≥ 0: the sum of its three
+/// terms' maxima, 2.6·y/(1 + y^1.52) = 1.36764 at y = Re/5 = (1/0.52)^(1/1.52),
+/// 0.411 x^0.06/(1 + x⁸) = 0.39324 at x⁸ = 0.06/7.94, and 0.25 (its limit), rounded up.
+const MORRISON_BEYOND_STOKES_MAX: f64 = 2.011;
+
 /// Morrison's C_d(Re) without its Stokes term 24/Re: finite for every Re ≥ 0 (the
 /// third term is written as x^0.06/(1 + x^8), x = Re/2.63e5, which is x^-7.94/(1 + x^-8)
 /// without the infinities of x^-7.94 at small Re).
@@ -61,6 +67,21 @@ fn morrison_beyond_stokes(re: f64) -> f64 {
     2.6 * r5 / (1.0 + r5.powf(1.52))
         + 0.411 * rc.powf(0.06) / (1.0 + rc.powf(8.0))
         + 0.25 * r6 / (1.0 + r6)
+}
+
+/// [`morrison_beyond_stokes`] β(Re) and Re·dβ/dRe, term by term: for each term
+/// f(x) of x = Re/c, Re·df/dRe = x f'(x), which stays finite as Re → 0 (where the third
+/// term's own slope, with x^-0.94, does not).
+fn morrison_beyond_stokes_with_slope(re: f64) -> (f64, f64) {
+    let (r5, rc, r6) = (re / 5.0, re / 2.63e5, re / 1e6);
+    let p5 = r5.powf(1.52);
+    let pc = rc.powf(0.06);
+    let c8 = rc.powf(8.0);
+    let beta = 2.6 * r5 / (1.0 + p5) + 0.411 * pc / (1.0 + c8) + 0.25 * r6 / (1.0 + r6);
+    let slope = 2.6 * r5 * (1.0 - 0.52 * p5) / ((1.0 + p5) * (1.0 + p5))
+        + 0.411 * pc * (0.06 * (1.0 + c8) - 8.0 * c8) / ((1.0 + c8) * (1.0 + c8))
+        + 0.25 * r6 / ((1.0 + r6) * (1.0 + r6));
+    (beta, slope)
 }
 
 /// Still air.
@@ -171,6 +192,45 @@ impl Ball {
         }
     }
 
+    /// Bounds on [`Ball::drag_per_s`] over every speed, for the integrator's search
+    /// time: with a constant C_d exactly quadratic; with Morrison's law the Stokes part
+    /// exactly (linear) and the rest between 0 and [`MORRISON_BEYOND_STOKES_MAX`].
+    fn drag_bounds(&self, air: &Air) -> DragBounds {
+        let k = air.density_kg_m3 * self.area_m2() / (2.0 * self.mass_kg);
+        match self.drag {
+            DragCoefficient::Constant(cd) => DragBounds::quadratic(k * cd),
+            DragCoefficient::Morrison2013 => {
+                let stokes = k * 12.0 * air.viscosity_pa_s / (air.density_kg_m3 * self.radius_m);
+                DragBounds {
+                    lin_hi: stokes,
+                    quad_hi: k * MORRISON_BEYOND_STOKES_MAX,
+                    lin_lo: stokes,
+                    quad_lo: 0.0,
+                }
+            }
+        }
+    }
+
+    /// The drag deceleration per unit velocity D(v) = b(v)·v (1/s) at speed v ≥ 0, as
+    /// [`Ball::drag_per_s`] gives it up to rounding, and its derivative dD/dv (1/m):
+    /// k (C_d + Re dC_d/dRe) v / v with k = ρA/(2m), the Stokes part's derivative being 0.
+    /// Finite for every v ≥ 0 (the variational equations of an aim need it).
+    pub(crate) fn drag_per_s_and_slope(&self, air: &Air, speed_m_s: f64) -> (f64, f64) {
+        let k = air.density_kg_m3 * self.area_m2() / (2.0 * self.mass_kg);
+        match self.drag {
+            DragCoefficient::Constant(cd) => (k * cd * speed_m_s, k * cd),
+            DragCoefficient::Morrison2013 => {
+                let re = self.reynolds(air, speed_m_s);
+                let (beta, re_slope) = morrison_beyond_stokes_with_slope(re);
+                (
+                    k * (12.0 * air.viscosity_pa_s / (air.density_kg_m3 * self.radius_m)
+                        + beta * speed_m_s),
+                    k * (beta + re_slope),
+                )
+            }
+        }
+    }
+
     /// Quadratic drag rate b = ρ C_d A / (2m) at speed v (m/s), 1/m.
     pub fn drag_rate_per_m(&self, air: &Air, speed_m_s: f64) -> f64 {
         let cd = self.drag.at(self.reynolds(air, speed_m_s));
@@ -271,6 +331,25 @@ impl BallDrag {
             air: self.air,
         }
     }
+
+    /// The flight to `catch` by the integrator with C_d(Re), in units for the drag rate
+    /// `b_per_m` at launch.
+    fn integrated_to(
+        &self,
+        launch: &Launch,
+        catch: Catch,
+        b_per_m: f64,
+    ) -> Result<PlanarFlight, FlightError> {
+        integrate_flight_to(
+            &self.rhs(),
+            launch,
+            catch,
+            self.gravity_m_s2,
+            b_per_m,
+            self.ball.drag_bounds(&self.air),
+            self.settings,
+        )
+    }
 }
 
 impl FlightModel for BallDrag {
@@ -287,6 +366,18 @@ impl FlightModel for BallDrag {
 
     fn ball_radius_m(&self) -> Option<f64> {
         Some(self.ball.radius_m)
+    }
+
+    fn drag_law(&self) -> Option<super::DragLaw> {
+        Some(match self.as_quadratic() {
+            Some(q) => super::DragLaw::Quadratic {
+                rate_per_m: q.rate_per_m(),
+            },
+            None => super::DragLaw::Ball {
+                ball: self.ball,
+                air: self.air,
+            },
+        })
     }
 
     fn state(&self, launch: &Launch, tau_s: f64) -> Result<State, FlightError> {
@@ -313,8 +404,38 @@ impl FlightModel for BallDrag {
             Some(q) => q.flight(launch),
             None => {
                 let b = self.drag_rate_per_m(launch.speed_m_s());
-                let f = integrate_flight(&self.rhs(), launch, self.gravity_m_s2, b, self.settings)?;
+                let f = as_flight(self.integrated_to(launch, Catch::at(0.0), b))?;
                 sane_flight(self, Some((Param::QuadraticDrag, b)), launch, f)
+            }
+        }
+    }
+
+    /// With a constant C_d, as [`QuadraticDrag::flight_to`]; with C_d(Re), by the
+    /// integrator on the air-frame state (the drag from the air-relative speed) with the
+    /// ground height's rate Y' = u_y + updraft.
+    fn flight_to(&self, launch: &Launch, catch: Catch) -> Result<PlanarFlight, FlightError> {
+        match self.as_quadratic() {
+            Some(q) => q.flight_to(launch, catch),
+            None => {
+                let b = self.drag_rate_per_m(launch.speed_m_s());
+                let f = self.integrated_to(launch, catch, b)?;
+                sane_flight_to(self, Some((Param::QuadraticDrag, b)), launch, catch, f)
+            }
+        }
+    }
+
+    fn flights_to(
+        &self,
+        launches: &[Launch],
+        catches: &[Catch],
+        out: &mut [Result<PlanarFlight, FlightError>],
+    ) {
+        match self.as_quadratic() {
+            Some(q) => q.flights_to(launches, catches, out),
+            None => {
+                for ((l, c), o) in launches.iter().zip(catches).zip(out.iter_mut()) {
+                    *o = self.flight_to(l, *c);
+                }
             }
         }
     }
@@ -333,6 +454,20 @@ mod tests {
         assert!((b - 7.8240e-3).abs() < 1e-6);
         let b = Ball::STAGE_BALL.drag_rate_per_m(&Air::AT_20C, 5.0);
         assert!((b - 1.1005e-2).abs() < 1e-6);
+    }
+
+    /// The bound on Morrison's non-Stokes part holds over Re from 1e-6 to 1e9 (a fine
+    /// logarithmic grid through both humps; python3 finds the grid's maximum 1.5874 at
+    /// Re = 7.83, below the bound, which adds the three terms' maxima).
+    #[test]
+    fn morrison_beyond_stokes_bound() {
+        let mut max = 0.0f64;
+        for i in 0..=150_000 {
+            let re = 10f64.powf(-6.0 + 15.0 * i as f64 / 150_000.0);
+            max = max.max(morrison_beyond_stokes(re));
+        }
+        assert!(max <= MORRISON_BEYOND_STOKES_MAX, "{max}");
+        assert!((max - 1.5874).abs() < 1e-4, "{max}");
     }
 
     /// Morrison's correlation: Stokes limit 24/Re, and the values the paper's plot shows

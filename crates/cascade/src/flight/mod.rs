@@ -40,7 +40,7 @@ mod series;
 pub mod space;
 pub mod table;
 
-pub use aim::{Aim, AimAtSpeed};
+pub use aim::{Aim, AimAtSpeed, AimFailure, DragLaw, Sensitivity};
 pub use ball::{Air, Ball, BallDrag, DragCoefficient};
 pub use hodograph::Hodograph;
 pub use ideal::Ideal;
@@ -82,12 +82,14 @@ pub enum FlightError {
         elevation_deg: f64,
     },
     /// The ball did not come down to its catch height within the time searched (an
-    /// updraft at least as fast as its fall, say).
-    #[error("the ball did not come down to the catch height {} m within {} s", crate::param::short_number(*catch_height_m), crate::param::short_number(*searched_s))]
+    /// updraft at least as fast as its fall, say); an infinite search time means it
+    /// provably never does.
+    #[error("{}", self.no_catch_message())]
     NoCatch {
         /// The catch height relative to the release, m.
         catch_height_m: f64,
-        /// How long was searched, s.
+        /// How long was searched, s (infinite: the ball provably never comes down to
+        /// the catch height).
         searched_s: f64,
     },
     /// Wind was given for a model without air ([`Ideal`]): it would change nothing.
@@ -103,6 +105,21 @@ pub enum FlightError {
         model: &'static str,
         /// What it cannot do.
         what: &'static str,
+    },
+    /// No launch carries the ball from the release point to the target as asked (in the
+    /// flight time asked, or at the speed asked): the reason says why, with its numbers.
+    #[error("{}", self.aim_message())]
+    AimUnreachable {
+        /// The release point, m.
+        from_m: Vec3,
+        /// The target, m.
+        to_m: Vec3,
+        /// The flight time asked for, s (`None`: aiming at a given speed).
+        flight_time_s: Option<f64>,
+        /// The launch speed asked for, m/s (`None`: aiming in a given time).
+        speed_m_s: Option<f64>,
+        /// Why.
+        reason: AimFailure,
     },
     /// Every parameter is inside its range, but this combination of them cannot be
     /// computed to finite, physically consistent numbers by this model (an extreme
@@ -148,6 +165,30 @@ impl FlightError {
                 n(*elevation_deg),
                 n(*catch_height_m)
             ),
+        }
+    }
+
+    fn no_catch_message(&self) -> String {
+        let FlightError::NoCatch {
+            catch_height_m,
+            searched_s,
+        } = self
+        else {
+            return String::new();
+        };
+        let n = crate::param::short_number;
+        if searched_s.is_infinite() {
+            format!(
+                "the ball never comes down to the catch height {} m: the updraft is at least \
+                 its terminal speed and holds it up",
+                n(*catch_height_m)
+            )
+        } else {
+            format!(
+                "the ball did not come down to the catch height {} m within {} s",
+                n(*catch_height_m),
+                n(*searched_s)
+            )
         }
     }
 
@@ -511,6 +552,13 @@ pub trait FlightModel: Send + Sync {
         })
     }
 
+    /// The model's drag law where its drag acts along the air-relative velocity u,
+    /// a = -g ŷ - D(abs(u)) u ([`DragLaw`]); `None` (the default) where the model does not
+    /// say. Aiming with drag ([`Space::aim`]) integrates the variational equations of it.
+    fn drag_law(&self) -> Option<DragLaw> {
+        None
+    }
+
     /// The flights of many launches to their catches into `out` (all three the same
     /// length), each exactly as [`FlightModel::flight_to`] gives it; models with a
     /// batched kernel override this.
@@ -717,6 +765,9 @@ impl FlightModel for Model {
     }
     fn feels_air(&self) -> bool {
         self.inner().feels_air()
+    }
+    fn drag_law(&self) -> Option<DragLaw> {
+        self.inner().drag_law()
     }
     fn flight_to(&self, launch: &Launch, catch: Catch) -> Result<PlanarFlight, FlightError> {
         self.inner().flight_to(launch, catch)
