@@ -47,7 +47,7 @@ pub fn records(text: &[u8]) -> Result<Vec<Vec<Vec<u8>>>, String> {
 
 /// Every property of one run of `fly_csv` on `input`; `data_rows` is the number of
 /// data rows when the caller knows it.
-pub fn check_csv<M: FlightModel>(
+pub fn check_csv<M: FlightModel + Clone>(
     input: &[u8],
     model: &M,
     chunk_rows: usize,
