@@ -3,6 +3,7 @@
 //! `aim-3d.csv` (cases quoted below), and every kind of bad input exiting 2 with a message
 //! that names the flag, the value and why.
 
+#![allow(clippy::excessive_precision)] // reference values are quoted to all their digits
 mod common;
 use common::{cascade, cascade_stdin, json, stderr, stdout};
 

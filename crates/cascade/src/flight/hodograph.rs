@@ -1205,7 +1205,9 @@ fn flights_raw<const N: usize>(
     for l in 0..N {
         gh[l] = g * h[l];
         let apex_m = up.y[l] / g;
-        unreachable[l] = !(h[l] < apex_m);
+        // NaN-safe: a NaN height or apex counts as unreachable.
+        let reachable = h[l] < apex_m;
+        unreachable[l] = !reachable;
         live[l] = !unreachable[l];
     }
     let mut down = bt.integrate(plan, nodes, &s_l, &bt.top, &live);
@@ -1354,6 +1356,7 @@ fn flights_to_with<const N: usize>(
 ) -> [Result<PlanarFlight, FlightError>; N] {
     let r = flights_raw(plan, nodes, g, b, vx, vy, h);
     let mut out = [[0.0; N]; 6];
+    #[allow(clippy::needless_range_loop)] // lane l of six outputs from four inputs
     for l in 0..N {
         let u = r.p.inv_w[l].sqrt();
         out[0][l] = (r.up.t[l] + r.down.t[l]) / g;

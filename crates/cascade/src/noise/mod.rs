@@ -165,8 +165,8 @@ pub enum NoiseError {
     Flight {
         /// Throw value.
         value: u32,
-        /// The model's error.
-        source: crate::flight::FlightError,
+        /// The model's error (boxed: it is large and rare, and keeps this error small).
+        source: Box<crate::flight::FlightError>,
     },
     /// A shard index at or beyond the number of shards (or no shards).
     #[error("there is no shard {index}/{count}: the index must be below the count")]
@@ -723,7 +723,7 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
             };
             let err = |source| NoiseError::Flight {
                 value: p.value,
-                source,
+                source: Box::new(source),
             };
             let planar = *launch.planar();
             let h = p.to_m[1] - p.from_m[1];

@@ -274,7 +274,8 @@ pub fn check_space_case(s: &SpaceCase) -> Result<(), String> {
         }
     }
     if let Ok(a) = space.aim([0.0; 3], f.landing_position_m, f.flight_time_s) {
-        if !(a.miss_m <= 1e-6 * size) {
+        let hits = a.miss_m <= 1e-6 * size; // false for a NaN miss too
+        if !hits {
             return Err(format!("{s:?}: aim misses by {} m (size {size})", a.miss_m));
         }
     }
