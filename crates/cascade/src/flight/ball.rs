@@ -187,9 +187,10 @@ impl Ball {
     }
 
     /// The drag deceleration per unit velocity D(v) = b(v)·v (1/s) at speed v ≥ 0, as
-    /// [`Ball::drag_per_s`] gives it up to rounding, and its derivative dD/dv (1/m):
-    /// k (C_d + Re dC_d/dRe) v / v with k = ρA/(2m), the Stokes part's derivative being 0.
-    /// Finite for every v ≥ 0 (the variational equations of an aim need it).
+    /// [`Ball::drag_per_s`] gives it up to rounding, and its derivative dD/dv (1/m).
+    /// With k = ρA/(2m) and Morrison's law D = k (12μ/(ρr) + β(Re) v), β = C_d - 24/Re,
+    /// dD/dv = k (β + Re dβ/dRe) (the Stokes part of D is constant); with a constant C_d,
+    /// D = k C_d v. Finite for every v ≥ 0 (the variational equations of an aim need it).
     pub(crate) fn drag_per_s_and_slope(&self, air: &Air, speed_m_s: f64) -> (f64, f64) {
         let k = air.density_kg_m3 * self.area_m2() / (2.0 * self.mass_kg);
         match self.drag {
