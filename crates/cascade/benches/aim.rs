@@ -74,3 +74,17 @@ fn batch_quadratic(b: Bencher) {
 fn batch_quadratic_wind(b: Bencher) {
     batch(b, Space::new(beanbag()).with_wind([0.0, 0.5, 3.0]).unwrap());
 }
+
+/// Both launches of a given speed (the low throw and the lob) for one juggling target:
+/// a root search over the flight time, each probe a fixed-time aim.
+#[divan::bench(sample_count = 20)]
+fn single_at_speed_quadratic(bencher: Bencher) {
+    let space = Space::new(beanbag());
+    let ts = targets(64);
+    let mut i = 0;
+    bencher.bench_local(|| {
+        i = (i + 1) & 63;
+        let (a, b, _) = ts[i];
+        space.aim_at_speed(a, b, black_box(6.0)).unwrap()
+    });
+}
