@@ -195,13 +195,13 @@ fn catches_above_are_made_falling() {
 
 /// Linear drag: x(T) = v0 (1 - e^{-λT})/λ horizontally and
 /// y(T) = (v0y + g/λ)(1 - e^{-λT})/λ - gT/λ (paper eqs. 31-34, per component): every
-/// aimed launch of "(4,2x)*" with depth offsets lands on its catch point at T, to
-/// 1e-12 m (the closed form's rounding).
+/// aimed launch of "(4,2x)*" with depth offsets and catches 0.08 m above the throws
+/// lands on its catch point at T, to 1e-12 m (the closed form's rounding).
 #[test]
 fn linear_drag_aims_reach_their_catch_points() {
     let lam = 0.3;
     let model = Model::Linear(LinearDrag::new(G, lam).unwrap());
-    let j = juggle("(4,2x)*", 0.25, 0.5, hands([0.04, -0.06], 0.0), model);
+    let j = juggle("(4,2x)*", 0.25, 0.5, hands([0.04, -0.06], 0.08), model);
     for p in j.plans().iter().filter(|p| p.value > 0) {
         let t = p.flight_time_s;
         let v = p.launch_velocity_m_s;
@@ -219,16 +219,55 @@ fn linear_drag_aims_reach_their_catch_points() {
     }
 }
 
+/// Quadratic drag (b = 0.0078 1/m) in space: the two throws of "3" at b = 0.25 s, dwell
+/// ratio 0.65 (T = 0.425 s), hands at depths ∓0.05 m catching 0.1 m below the throws, are
+/// aimed at the 40-digit launches of tests/data/make_juggle_space.py (Newton with a
+/// 64th-order Taylor integrator, re-flown with mpmath.odefun to 6e-42 m), to 1e-9
+/// relative: a miss of 1e-9 m over 0.425 s is 2.4e-9 m/s.
+#[test]
+fn quadratic_aims_match_the_40_digit_reference() {
+    let model = Model::Quadratic(QuadraticDrag::new(G, 0.0078).unwrap());
+    let j = juggle("3", 0.25, 0.65, hands([-0.05, 0.05], -0.1), model);
+    let want = [
+        [
+            0.943_380_115_222_705_023_94,
+            1.849_898_222_994_933_842_1,
+            0.235_845_028_805_676_255_98,
+        ],
+        [
+            -0.943_380_115_222_705_023_94,
+            1.849_898_222_994_933_842_1,
+            -0.235_845_028_805_676_255_98,
+        ],
+    ];
+    for (p, w) in j.plans().iter().zip(want) {
+        let v = p.launch_velocity_m_s;
+        assert!(
+            norm(sub(v, w)) < 1e-9 * norm(w),
+            "{}: {v:?} vs {w:?}",
+            p.hand
+        );
+        assert!(p.residual < 1e-9);
+        assert!(p.speed_m_s > p.ideal_speed_m_s);
+    }
+}
+
 /// In the paper's plane (the default hands) every plan is the planar design it always
-/// was: speed and elevation equal `launch_for_time_and_distance` over the x distance to
-/// 2e-15 relative, the azimuth is 0 or 180°, the distance the signed x distance, and the
-/// velocity has no z component: ideal, linear and quadratic drag.
+/// was: speed and elevation equal `launch_for_time_and_distance` over the x distance,
+/// the azimuth is 0 or 180°, the distance the signed x distance, and the velocity has no
+/// z component. Ideal and linear drag aim in closed form, the same one the design uses:
+/// equal to 2e-15 relative. Quadratic drag is aimed by `Space::aim`'s Newton, which
+/// converges on the model's state (the integrator), while the design converged on its
+/// flight summary (the hodograph); the two agree to about 1e-11 relative, so 1e-10.
 #[test]
 fn planar_plans_are_the_planar_design() {
-    for model in [
-        ideal(),
-        Model::Linear(LinearDrag::new(G, 0.05).unwrap()),
-        Model::Quadratic(QuadraticDrag::new(G, 0.0078).unwrap()),
+    for (model, tol) in [
+        (ideal(), 2e-15),
+        (Model::Linear(LinearDrag::new(G, 0.05).unwrap()), 2e-15),
+        (
+            Model::Quadratic(QuadraticDrag::new(G, 0.0078).unwrap()),
+            1e-10,
+        ),
     ] {
         let j = juggle("b97531", 0.25, 0.2, Hands::default(), model);
         for p in j.plans().iter().filter(|p| p.value > 0) {
@@ -239,19 +278,12 @@ fn planar_plans_are_the_planar_design() {
                 launch_for_time_and_distance(&Ideal::new(G).unwrap(), p.flight_time_s, dx.abs())
                     .unwrap();
             let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
-            assert!(
-                rel(p.speed_m_s, d.launch.speed_m_s()) <= 2e-15,
-                "{}",
-                p.label
-            );
-            assert!(
-                rel(p.angle_deg, d.launch.angle_deg()) <= 2e-15,
-                "{}",
-                p.label
-            );
+            assert!(rel(p.speed_m_s, d.launch.speed_m_s()) <= tol, "{}", p.label);
+            assert!(rel(p.angle_deg, d.launch.angle_deg()) <= tol, "{}", p.label);
             assert!(rel(p.ideal_speed_m_s, di.launch.speed_m_s()) <= 2e-15);
             assert!(rel(p.ideal_angle_deg, di.launch.angle_deg()) <= 2e-15);
-            assert!(rel(p.apex_height_m.unwrap(), d.flight.apex_height_m) <= 2e-15);
+            assert!(rel(p.apex_height_m.unwrap(), d.flight.apex_height_m) <= tol);
+            assert!(p.residual <= 1e-9);
             assert_eq!(p.azimuth_deg, if dx < 0.0 { 180.0 } else { 0.0 });
             assert_eq!(p.launch_velocity_m_s[2], 0.0);
         }

@@ -458,13 +458,13 @@ pub struct ThrowPlan {
 /// this relative residual (as the planar design accepts its launches).
 const MAX_RESIDUAL: f64 = 1e-9;
 
-/// The launch that carries a ball from `from` to `to` in `t` under `space`'s model.
-///
-/// [`Space::aim`] for every model that aims; for one that cannot yet
-/// ([`FlightError::Unsupported`]: quadratic drag and the physical ball, until their
-/// Newton aim lands) the planar design at release height, [`launch_for_time_and_distance`]
-/// along the horizontal direction of the throw, which is exactly the same problem. When
-/// every model aims, the fallback arm goes and this is `space.aim(from, to, t)`.
+/// The launch that carries a ball from `from` to `to` in `t` under `space`'s model:
+/// [`Space::aim`] (closed form for the ideal and linear models, Newton with the exact
+/// Jacobian for quadratic drag and the ball). A model of one's own that has neither
+/// closed forms nor a [`drag law`](FlightModel::drag_law) cannot be aimed
+/// ([`FlightError::Unsupported`]); its throws caught at release height get the planar
+/// design, [`launch_for_time_and_distance`] along the horizontal direction of the throw,
+/// which is the same problem, so that every [`FlightModel`] still juggles in the plane.
 fn aim<M: FlightModel>(
     space: &Space<M>,
     from: Vec3,
