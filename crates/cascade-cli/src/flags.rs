@@ -5,6 +5,7 @@
 //! got -1". No range is written in the CLI.
 
 use crate::UserError;
+use cascade::flight::FlightError;
 use cascade::param::{Param, ParamError};
 use std::error::Error;
 
@@ -74,6 +75,17 @@ pub fn user_error(e: &(dyn Error + 'static), overrides: &[(Param, &'static str)]
                 return UserError(p.message_for(flag));
             }
             break;
+        }
+        if let Some(FlightError::CatchUnreachable { apex_height_m, .. }) =
+            cur.downcast_ref::<FlightError>()
+        {
+            // the flags that set the catch: the height, and for a throw that never
+            // rises its elevation too
+            let flags = match apex_height_m {
+                Some(_) => "--catch-height",
+                None => "--angle and --catch-height",
+            };
+            return UserError(format!("{flags}: {text}"));
         }
         match cur.source() {
             Some(s) if s.to_string() == text => cur = s,

@@ -127,11 +127,11 @@ fn throw_rejects_bad_values_with_exit_2() {
         ),
         (
             &["--speed", "6", "--angle", "0"],
-            "--angle must be in [0.000001, 90] degrees, got 0",
+            "--angle and --catch-height: a throw at 0° starts level or downward and never rises",
         ),
         (
             &["--speed", "6", "--angle", "90.5"],
-            "--angle must be in [0.000001, 90] degrees, got 90.5",
+            "--angle must be in (-90, 90] degrees, got 90.5",
         ),
         (
             &["--speed", "6", "--angle", "50", "--gravity", "-9.8"],

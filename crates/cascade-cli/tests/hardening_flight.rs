@@ -136,7 +136,7 @@ fn item12_messages_name_flag_position_and_range() {
     );
     refused(
         &cascade(&["throw", "--speed", "5", "--angle", "-1e-3"]),
-        &["--angle must be in [0.000001, 90] degrees, got -0.001"],
+        &["--angle and --catch-height: a throw at -0.001° starts level or downward"],
     );
     refused(
         &cascade(&[

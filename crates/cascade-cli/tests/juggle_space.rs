@@ -118,9 +118,10 @@ fn trajectory_has_depth() {
     assert_eq!(lines.next(), Some("t_s,ball,x_m,y_m,z_m,state"));
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert!(rows.iter().all(|r| r.len() == 6));
+    // within the hands' depths ±0.05 m, to the rounding of z = vz·t at the catch
     assert!(rows
         .iter()
-        .all(|r| r[4].parse::<f64>().unwrap().abs() <= 0.05));
+        .all(|r| r[4].parse::<f64>().unwrap().abs() <= 0.05 + 1e-15));
     assert!(rows
         .iter()
         .any(|r| r[0] == "0.0" && r[2] == "-0.15" && r[3] == "0.0" && r[4] == "-0.05"));
@@ -262,7 +263,7 @@ fn bad_space_flags_are_named() {
         (
             &pattern[..],
             &["--catch-height", "1e6"][..],
-            "throw 3 from hand 0: launch speed must be in [0.000001, 100000] m/s, got 1333",
+            "throw 3 from hand 0: cannot aim from (-0.15, 0, 0) m to (0.25, 1000000, 0) m in 0.75 s: it needs a launch speed of 1333337 m/s, and a launch speed must be in [0.000001, 100000] m/s",
         ),
     ] {
         let args = [head, extra].concat();

@@ -395,9 +395,29 @@ pub fn short_number(v: f64) -> String {
     }
 }
 
+/// `v` rounded to `digits` significant digits (1 to 17), written as [`short_number`]
+/// writes it: for a computed quantity in a message, where all 17 digits are noise.
+pub fn rounded_number(v: f64, digits: usize) -> String {
+    let d = digits.clamp(1, 17);
+    let r = format!("{v:.*e}", d - 1).parse::<f64>().unwrap_or(v);
+    short_number(r)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// 7 significant digits of the values of an aim's messages; specials untouched.
+    #[test]
+    fn rounded_numbers() {
+        assert_eq!(rounded_number(1_333_337.010_827_189_8, 7), "1333337");
+        assert_eq!(rounded_number(11_086.286_083_450_03, 7), "11086.29");
+        assert_eq!(rounded_number(8.770_856_848_890_986e6, 7), "8770857");
+        assert_eq!(rounded_number(1.234_567_89e-9, 3), "1.23e-9");
+        assert_eq!(rounded_number(f64::INFINITY, 7), "inf");
+        assert_eq!(rounded_number(f64::NAN, 7), "NaN");
+        assert_eq!(rounded_number(0.0, 7), "0");
+    }
 
     /// The words of every kind of range, as the command line has always printed them.
     #[test]

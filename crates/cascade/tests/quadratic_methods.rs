@@ -259,3 +259,103 @@ fn hodograph_hands_its_failing_corners_to_the_integrator() {
     );
     assert!((f.range_m / i.range_m - 1.0).abs() < 1e-12);
 }
+
+/// One row of `tests/data/juggling-40.csv`.
+struct JugglingRow {
+    case_id: u32,
+    g: f64,
+    b: f64,
+    u0: f64,
+    el: f64,
+    want: [f64; 6],
+}
+
+fn juggling_rows() -> Vec<JugglingRow> {
+    let path =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/juggling-40.csv");
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(&path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    rdr.records()
+        .map(|r| {
+            let r = r.unwrap();
+            let n = |i: usize| -> f64 { r[i].parse().unwrap() };
+            JugglingRow {
+                case_id: r[0].parse().unwrap(),
+                g: n(1),
+                b: n(2),
+                u0: n(3),
+                el: n(4),
+                want: [n(5), n(6), n(7), n(8), n(9), n(10)],
+            }
+        })
+        .collect()
+}
+
+/// Issue 12, "Precision over the whole input domain": 40 juggling-like throws (u0 2-12
+/// m/s, elevation 10°-89.999°, b 0.001-0.1 1/m, caught at release height) and the
+/// issue's steep example (6 m/s at 89.999°, b = 5) against 40-digit references
+/// (`tests/data/juggling-40.csv`: hodograph quadrature checked by a Taylor integrator),
+/// every quantity relative to itself, the range too (a near-vertical throw's range is
+/// millimetres: the integrator used to hold it to an absolute 1e-12 m only, 5.6e-8
+/// relative on the issue's example).
+///
+/// Measured worst relative errors: see the eprintln (and the README's table). Bounds:
+/// the hodograph 1e-12 (its claim); the integrator at its default tolerance 1e-11 (the
+/// per-step tolerance 1e-12 accumulated over a flight and its two events).
+#[test]
+fn juggling_throws_are_precise_in_every_quantity() {
+    let rows = juggling_rows();
+    assert_eq!(rows.len(), 41);
+    for (name, method, tol) in [
+        ("hodograph", QuadraticMethod::default(), 1e-12),
+        (
+            "integrator",
+            QuadraticMethod::Integrator(Settings::default()),
+            1e-11,
+        ),
+    ] {
+        let mut worst = (0.0f64, String::new());
+        for r in &rows {
+            let m = QuadraticDrag::new(r.g, r.b).unwrap().with_method(method);
+            let f = m
+                .flight(&Launch::from_degrees(r.u0, r.el).unwrap())
+                .unwrap();
+            let got = [
+                f.flight_time_s,
+                f.apex_time_s,
+                f.apex_height_m,
+                f.range_m,
+                f.landing_speed_m_s,
+                f.landing_angle_deg(),
+            ];
+            for (k, (g, w)) in got.iter().zip(r.want).enumerate() {
+                let e = ((g - w) / w).abs();
+                let col = [
+                    "t_flight",
+                    "t_apex",
+                    "h_apex",
+                    "range",
+                    "v_land",
+                    "land_angle",
+                ][k];
+                assert!(
+                    e <= tol,
+                    "{name} case {} (u0 {} el {} b {}): {col} {g} vs {w}, relative {e:e}",
+                    r.case_id,
+                    r.u0,
+                    r.el,
+                    r.b
+                );
+                if e > worst.0 {
+                    worst = (e, format!("case {} {col}", r.case_id));
+                }
+            }
+        }
+        eprintln!(
+            "juggling-40 {name}: worst relative error {:e} ({})",
+            worst.0, worst.1
+        );
+    }
+}

@@ -42,7 +42,7 @@
 use super::space::{check_vec3, Launch3, Space, Vec3};
 use super::{Air, Ball, FlightError, FlightModel, Launch, LinearDrag, State};
 use crate::integrate::{integrate, Settings};
-use crate::param::{short_number, Param};
+use crate::param::{rounded_number, short_number, Param};
 use crate::roots::Bracket;
 use serde::Serialize;
 
@@ -125,6 +125,8 @@ impl FlightError {
             return String::new();
         };
         let n = short_number;
+        // computed speeds and misses to 7 digits (the inputs are echoed exactly)
+        let r7 = |v: f64| rounded_number(v, 7);
         let p = |v: &Vec3| format!("({}, {}, {})", n(v[0]), n(v[1]), n(v[2]));
         let how = match (flight_time_s, speed_m_s) {
             (Some(t), _) => format!(" in {} s", n(*t)),
@@ -141,7 +143,7 @@ impl FlightError {
             } if speed_m_s.is_finite() => format!(
                 "it needs a launch speed of {}{} m/s, and a launch speed must be {range}",
                 if at_least { "at least " } else { "" },
-                n(speed_m_s),
+                r7(speed_m_s),
             ),
             AimFailure::NeedsSpeed { .. } => format!(
                 "it needs a launch speed beyond every number, and a launch speed must be {range}"
@@ -151,8 +153,8 @@ impl FlightError {
                 flight_time_s,
             } => format!(
                 "the least launch speed that reaches it is {} m/s (in {} s)",
-                n(least_speed_m_s),
-                n(flight_time_s)
+                r7(least_speed_m_s),
+                r7(flight_time_s)
             ),
             AimFailure::NotConverged {
                 iterations,
@@ -160,11 +162,11 @@ impl FlightError {
                 asked_speed_m_s,
             } => format!(
                 "Newton's method did not converge in {iterations} steps (it still misses by {} m){}",
-                n(miss_m),
+                r7(miss_m),
                 asked_speed_m_s
                     .map(|u| format!(
                         ": its steps ask for launch speeds up to {} m/s, and a launch speed must be {range}",
-                        n(u)
+                        r7(u)
                     ))
                     .unwrap_or_default()
             ),

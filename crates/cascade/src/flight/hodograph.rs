@@ -501,12 +501,16 @@ impl Hodograph {
     }
 
     /// Whether the quadrature keeps its accuracy for a launch (vx, vy) under gravity g and
-    /// drag rate b: q² = b u0²/g up to 1e6, launch angles from 0.01° (vy/u0 ≥ 1.7e-4).
+    /// drag rate b: q² = b u0²/g up to 1e6, launch angles from 0.01° (|vy|/u0 ≥ 1.7e-4),
+    /// and a downward launch no faster than √10 times the terminal speed (q² ≤ 10).
     /// Beyond, the terms of the quadrature cancel (the landing sits ever closer to the
-    /// real singularity, or the whole flight to s = 0), and the model integrates instead.
+    /// real singularity, or the whole flight to s = 0; a fast downward launch starts a
+    /// hair from the singularity s* > s_θ and decelerates across it: 1.5e-4 relative in
+    /// the distance at 1e4 m/s and b = 0.0078, `tests/hodograph_catch.rs`), and the model
+    /// integrates instead.
     pub fn applies(g: f64, b: f64, vx: f64, vy: f64) -> bool {
         let u2 = vx * vx + vy * vy;
-        b * u2 <= 1e6 * g && vy * vy >= 3e-8 * u2
+        b * u2 <= 1e6 * g && vy * vy >= 3e-8 * u2 && (vy >= 0.0 || b * u2 <= 10.0 * g)
     }
 
     /// The flight of a launch with horizontal velocity `vx` > 0 and vertical `vy` of any

@@ -478,14 +478,18 @@ pub(crate) fn search_time_s(
         if sigma.is_infinite() {
             return (w + (w * w + 2.0 * g * d).sqrt()) / g;
         }
-        let (c, k) = (sigma - w, sigma * sigma / g);
-        let mut tau = (d + k) / c;
+        // Φ(τ) = (σ²/g) e₂(gτ/σ) - wτ, e₂(x) = e^{-x} - 1 + x written without the
+        // cancellation of (σ - w)τ against (σ²/g)(1 - e^{-gτ/σ}) (at a short fall, gτ ≪ σ,
+        // that cancellation once turned the root negative)
+        let k = sigma * sigma / g;
+        let mut tau = (d + k) / (sigma - w);
         for _ in 0..100 {
-            let e = (-g * tau / sigma).exp();
-            let phi = c * tau - k * (1.0 - e) - d;
-            let dphi = c - sigma * e;
+            let x = g * tau / sigma;
+            let phi = k * e2(x) - w * tau - d;
+            let dphi = -sigma * (-x).exp_m1() - w;
             let next = tau - phi / dphi;
-            if next >= tau || !next.is_finite() || dphi <= 0.0 {
+            // Newton from above on a convex Φ only descends, and stays above the root
+            if !(next < tau && next > 0.0 && dphi > 0.0) {
                 break;
             }
             let done = tau - next < 1e-3 * tau;
@@ -526,6 +530,22 @@ pub(crate) fn search_time_s(
         time_s: if t.is_finite() { pad(t) } else { f64::INFINITY },
         stops_for_good: false,
     })
+}
+
+/// e₂(x) = e^{-x} - 1 + x for x ≥ 0, to a few ulps: the series Σ_{n≥2} (-x)ⁿ/n! below
+/// 0.1 (its tail after x⁹/9! is below 6e-15 relative), else expm1.
+fn e2(x: f64) -> f64 {
+    if x < 0.1 {
+        let mut term = x * x / 2.0;
+        let mut sum = term;
+        for n in 3..10 {
+            term *= -x / f64::from(n);
+            sum += term;
+        }
+        sum
+    } else {
+        x + (-x).exp_m1()
+    }
 }
 
 /// The ideal time to the catch in the ground frame (launch vy + w), or else 2u0/g: the
@@ -1052,5 +1072,36 @@ impl FlightModel for QuadraticDrag {
         for (i, f) in idx.into_iter().zip(flights) {
             out[i] = f.and_then(|f| sane_flight_to(self, self.drag(), &launches[i], catches[i], f));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::e2;
+
+    /// e₂(x) = e^{-x} - 1 + x against its series written out (x²/2 - x³/6 + x⁴/24, the
+    /// next term below 2e-14 relative at x ≤ 1e-4) at small x, where the direct form
+    /// loses every digit; against the series summed to 60 terms at x from 0.1 to 3 (the
+    /// terms alternate and shrink past n = 3: no cancellation beyond e₂'s own), and the
+    /// direct form at 40 (nothing cancels); continuous across the switch at 0.1.
+    #[test]
+    fn e2_keeps_its_digits() {
+        for x in [1e-150, 1e-20, 1e-9, 1e-6, 1e-4] {
+            let s = x * x * (0.5 - x / 6.0 + x * x / 24.0);
+            assert!((e2(x) / s - 1.0).abs() < 1e-13, "{x}: {} vs {s}", e2(x));
+        }
+        for x in [0.1f64, 0.5, 3.0] {
+            let (mut term, mut sum) = (1.0f64, 0.0);
+            for n in 1..60 {
+                term *= -x / f64::from(n);
+                if n >= 2 {
+                    sum += term;
+                }
+            }
+            assert!((e2(x) / sum - 1.0).abs() < 2e-14, "{x}: {} vs {sum}", e2(x));
+        }
+        assert!((e2(40.0) / ((-40f64).exp() + 39.0) - 1.0).abs() < 1e-15);
+        let below = e2(0.1f64.next_down());
+        assert!((below / e2(0.1) - 1.0).abs() < 1e-14);
     }
 }

@@ -169,6 +169,13 @@ pub(crate) fn sane_flight_to(
         (None, None) if !upward => {}
         _ => return Err(fail("the apex does not match the launch direction")),
     }
+    // The horizontal velocity decays but never changes sign; an integrated one that
+    // has decayed below the tolerance may come out a rounding below zero: that is 0.
+    let mut f = f;
+    let vx_floor = -SANE_SLACK * launch.vx_m_s();
+    if (vx_floor..0.0).contains(&f.landing_vx_m_s) {
+        f.landing_vx_m_s = 0.0;
+    }
     if f.distance_m < 0.0 || f.landing_vx_m_s < 0.0 {
         return Err(fail("the horizontal distance or velocity is negative"));
     }
