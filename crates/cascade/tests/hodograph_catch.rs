@@ -7,45 +7,9 @@
 
 use cascade::flight::{FlightError, Hodograph, Launch, PlanarFlight};
 use cascade::param::Param;
-use std::collections::HashMap;
-use std::path::PathBuf;
 
-type Row = HashMap<String, String>;
-
-fn rows_of(path: &std::path::Path) -> Vec<Row> {
-    let mut rdr = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .from_path(path)
-        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
-    let headers = rdr.headers().unwrap().clone();
-    rdr.records()
-        .map(|r| {
-            let r = r.unwrap();
-            headers
-                .iter()
-                .zip(r.iter())
-                .map(|(h, v)| (h.to_string(), v.to_string()))
-                .collect()
-        })
-        .collect()
-}
-
-fn rows(file: &str) -> Vec<Row> {
-    rows_of(
-        &PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/data")
-            .join(file),
-    )
-}
-
-fn num(r: &Row, k: &str) -> f64 {
-    r[k].parse()
-        .unwrap_or_else(|_| panic!("column {k}: {:?} is not a number", r[k]))
-}
-
-fn opt(r: &Row, k: &str) -> Option<f64> {
-    (!r[k].is_empty()).then(|| num(r, k))
-}
+mod common;
+use common::{data_rows as rows, num, opt, Row};
 
 /// The planar quantities of a flight, in the order of the grid's columns.
 const NAMES: [&str; 6] = [

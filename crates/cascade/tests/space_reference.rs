@@ -11,40 +11,9 @@ use cascade::flight::{
     Flight3, FlightModel, Ideal, Launch3, LinearDrag, Model, QuadraticDrag, QuadraticMethod, Space,
 };
 use cascade::integrate::Settings;
-use std::collections::HashMap;
-use std::path::PathBuf;
 
-type Row = HashMap<String, String>;
-
-fn rows(file: &str) -> Vec<Row> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data")
-        .join(file);
-    let mut rdr = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .from_path(&path)
-        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
-    let headers = rdr.headers().unwrap().clone();
-    rdr.records()
-        .map(|r| {
-            let r = r.unwrap();
-            headers
-                .iter()
-                .zip(r.iter())
-                .map(|(h, v)| (h.to_string(), v.to_string()))
-                .collect()
-        })
-        .collect()
-}
-
-fn num(r: &Row, k: &str) -> f64 {
-    r[k].parse()
-        .unwrap_or_else(|_| panic!("column {k}: {:?} is not a number", r[k]))
-}
-
-fn opt(r: &Row, k: &str) -> Option<f64> {
-    (!r[k].is_empty()).then(|| num(r, k))
-}
+mod common;
+use common::{data_rows as rows, num, opt, Row};
 
 fn vec3(r: &Row, prefix: &str, suffix: &str) -> [f64; 3] {
     ["x", "y", "z"].map(|c| opt(r, &format!("{prefix}{c}{suffix}")).unwrap_or(0.0))

@@ -482,13 +482,8 @@ impl Hodograph {
     /// The flight of a launch with horizontal velocity `vx` > 0 and vertical `vy` > 0
     /// (m/s), gravity g (m/s²) and quadratic drag rate b ≥ 0 (1/m).
     pub fn flight(&self, g: f64, b: f64, vx: f64, vy: f64) -> Flight {
-        let local;
-        let plan = if self.tolerance == DEFAULT_TOLERANCE {
-            Plan::default_plan()
-        } else {
-            local = Plan::new(self.tolerance);
-            &local
-        };
+        let mut local = None;
+        let plan = self.plan(&mut local);
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: `flight_avx2` only enables AVX2, which the CPU was just found to
@@ -498,6 +493,17 @@ impl Hodograph {
             return unsafe { flight_avx2(plan, g, b, vx, vy) };
         }
         flight_with(plan, g, b, vx, vy)
+    }
+
+    /// The panel plan of this tolerance: the shared default one, or one made into
+    /// `local`.
+    #[inline(always)]
+    fn plan<'a>(&self, local: &'a mut Option<Plan>) -> &'a Plan {
+        if self.tolerance == DEFAULT_TOLERANCE {
+            Plan::default_plan()
+        } else {
+            local.insert(Plan::new(self.tolerance))
+        }
     }
 
     /// Whether the quadrature keeps its accuracy for a launch (vx, vy) under gravity g and
@@ -549,13 +555,8 @@ impl Hodograph {
         vy: f64,
         catch_height_m: f64,
     ) -> Result<PlanarFlight, FlightError> {
-        let local;
-        let plan = if self.tolerance == DEFAULT_TOLERANCE {
-            Plan::default_plan()
-        } else {
-            local = Plan::new(self.tolerance);
-            &local
-        };
+        let mut local = None;
+        let plan = self.plan(&mut local);
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: `flight_to_avx2` only enables AVX2, which the CPU was just found to
@@ -577,13 +578,8 @@ impl Hodograph {
         launches: &[(f64, f64, f64)],
         out: &mut [Result<PlanarFlight, FlightError>],
     ) {
-        let local;
-        let plan = if self.tolerance == DEFAULT_TOLERANCE {
-            Plan::default_plan()
-        } else {
-            local = Plan::new(self.tolerance);
-            &local
-        };
+        let mut local = None;
+        let plan = self.plan(&mut local);
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: as in `flights`: AVX-512F was just found, same IEEE operations.
@@ -611,13 +607,8 @@ impl Hodograph {
     /// length works. Every launch needs vx > 0 and vy > 0 (a vertical throw, vx = 0, is
     /// the caller's: see `QuadraticDrag::flight`).
     pub fn flights(&self, g: f64, b: f64, launches: &[(f64, f64)], out: &mut [Flight]) {
-        let local;
-        let plan = if self.tolerance == DEFAULT_TOLERANCE {
-            Plan::default_plan()
-        } else {
-            local = Plan::new(self.tolerance);
-            &local
-        };
+        let mut local = None;
+        let plan = self.plan(&mut local);
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: `flights_avx512` only enables AVX-512F (and the AVX2 it implies),

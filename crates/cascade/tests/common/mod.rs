@@ -149,3 +149,39 @@ impl cascade::flight::FlightModel for OwnModel {
         Some(self.1)
     }
 }
+
+/// A row of a reference CSV by column name.
+pub type Row = std::collections::HashMap<String, String>;
+
+/// The rows of `tests/data/<file>`, a CSV with `#` comment lines and a header, by name.
+pub fn data_rows(file: &str) -> Vec<Row> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(file);
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(&path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let headers = rdr.headers().unwrap().clone();
+    rdr.records()
+        .map(|r| {
+            let r = r.unwrap();
+            headers
+                .iter()
+                .zip(r.iter())
+                .map(|(h, v)| (h.to_string(), v.to_string()))
+                .collect()
+        })
+        .collect()
+}
+
+/// Column `k` of a row as a number (panics naming the column).
+pub fn num(r: &Row, k: &str) -> f64 {
+    r[k].parse()
+        .unwrap_or_else(|_| panic!("column {k}: {:?} is not a number", r[k]))
+}
+
+/// Column `k` of a row, empty as `None`.
+pub fn opt(r: &Row, k: &str) -> Option<f64> {
+    (!r[k].is_empty()).then(|| num(r, k))
+}
