@@ -38,12 +38,12 @@ fn worst_error(f: &PlanarFlight, expected: [Option<f64>; 6]) -> (f64, usize) {
     let mut worst = (0.0f64, 0);
     for (i, (a, e)) in quantities(f).into_iter().zip(expected).enumerate() {
         let err = match (a, e) {
-            (Some(a), Some(e)) if e == 0.0 => a.abs(),
+            (Some(a), Some(0.0)) => a.abs(),
             (Some(a), Some(e)) => ((a - e) / e).abs(),
             (None, None) => 0.0,
             _ => f64::INFINITY,
         };
-        if !(err <= worst.0) {
+        if err > worst.0 || err.is_nan() {
             worst = (err, i);
         }
     }
@@ -100,7 +100,7 @@ fn measure(rows: &[GridRow], keep: impl Fn(&GridRow) -> bool) -> ((f64, usize, S
             .flight_to(r.g, r.b, r.vx, r.vy, r.h)
             .unwrap_or_else(|e| panic!("{}: {e}", r.label));
         let (err, i) = worst_error(&f, r.expected);
-        if !(err <= worst.0) {
+        if err > worst.0 || err.is_nan() {
             worst = (err, i, r.label.clone());
         }
     }
@@ -251,7 +251,7 @@ fn the_model_over_the_whole_grid() {
                 (None, None) => 0.0,
                 _ => f64::INFINITY,
             };
-            if !(err <= worst.0) {
+            if err > worst.0 || err.is_nan() {
                 worst = (err, format!("{} at {}", NAMES[i], r.label));
             }
         }

@@ -225,6 +225,7 @@ fn linear_drag_aims_reach_their_catch_points() {
 /// 64th-order Taylor integrator, re-flown with mpmath.odefun to 6e-42 m), to 1e-9
 /// relative: a miss of 1e-9 m over 0.425 s is 2.4e-9 m/s.
 #[test]
+#[allow(clippy::excessive_precision)] // the 20 digits mpmath printed, kept verbatim
 fn quadratic_aims_match_the_40_digit_reference() {
     let model = Model::Quadratic(QuadraticDrag::new(G, 0.0078).unwrap());
     let j = juggle("3", 0.25, 0.65, hands([-0.05, 0.05], -0.1), model);

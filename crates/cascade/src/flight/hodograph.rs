@@ -9,8 +9,7 @@
 //! t = ∫ u/(g cos²φ) dφ,  x = ∫ u²/(g cos²φ) dφ,  y = ∫ u² tanφ/(g cos²φ) dφ,
 //! ```
 //!
-//! each integral taken from the current φ up to the launch angle θ. The apex is φ = 0 and
-//! the landing is the angle φ_L < 0 at which y returns to 0.
+//! each integral taken from the current φ up to the launch angle θ. The apex is φ = 0.
 //!
 //! The substitution s = asinh(tan φ) (so tan φ = sinh s, sec φ = cosh s,
 //! dφ = ds / cosh s and F = sinh s cosh s + s) makes every integrand smooth:
@@ -20,19 +19,51 @@
 //! 1/u² = w(s) = 1/u0x² + (b/g)[F(s_θ) - F(s)].
 //! ```
 //!
+//! **The catch.** s falls monotonically during the flight, from s_θ (any sign: vx > 0,
+//! vy of any sign) to -∞ (the vertical fall at terminal speed). The catch at height h
+//! relative to the release (any sign) is the first time the ball is there while
+//! descending: the s_L below the top min(0, s_θ) at which g·y(s_L) = g·h. An upward
+//! launch (s_θ > 0) integrates the ascent [0, s_θ] (the apex, φ = 0) and the descent
+//! [s_L, 0]; a level or downward one (s_θ ≤ 0) only the descent [s_L, s_θ]: it never
+//! visits (s_θ, 0], where the real zero s* of w lies when it is thrown down faster than
+//! the terminal speed. The catch is unreachable when h is at or above the apex (or not
+//! below the release of a level or downward launch): [`FlightError::CatchUnreachable`].
+//!
 //! The integrals are Gauss-Legendre sums on panels of s. The integrands grow like e^{2|s|}
 //! (steep launches reach s_θ ≈ 3 at 85°) and have complex singularities where w = 0: on
-//! the real axis just beyond s_θ when drag is strong, and near Im s = ±π/2 below the apex.
-//! The panel width and node count are chosen per interval from these distances (see
-//! [`Hodograph::panels`]), so steep and strong-drag launches keep full accuracy.
-//! The landing angle comes from Halley steps on y(s_L) = 0 that integrate only the
-//! correction between successive iterates, on a handful of nodes.
+//! the real axis just beyond s_θ when drag is strong, and near Im s = ±π/2 below the apex
+//! (or, thrown down faster than the terminal speed, right of the launch). The panel width
+//! and node count are chosen per interval from these distances (`Integrand::integrate`),
+//! so steep and strong-drag launches keep full accuracy.
+//! The catch comes from Halley steps on y(s_L) = h, from the ideal catch at h with its
+//! first-order drag correction, that integrate only the correction between successive
+//! iterates, on a handful of nodes (two steps for juggling throws, to any catch height).
 //!
-//! [`Hodograph::flights`] flies eight launches in lockstep, structure-of-arrays (one
-//! AVX-512 register or two AVX2 registers per quantity, chosen at run time): each lane
-//! keeps its own panels, node counts and Halley iterates, so the results are bit-identical
-//! to [`Hodograph::flight`]; the logarithms are a branch-free fdlibm `log` (`lanes::ln_one`)
-//! for the same reason.
+//! **Precision.** Three things would cost digits and are avoided:
+//! - s_θ = asinh(tan θ) is taken as log1p(t + t²/(1 + sec θ)) (`lanes::asinh_one`), not
+//!   as ln(tan θ + sec θ), the log of 1 + O(θ), which lost ε/θ (7.9e-9 relative at 1e-6°).
+//! - Under strong drag (k·|F(s_θ)| > a/8, a = 1/u0x², k = b/g) F(s_θ) - F(s) cancels near
+//!   the launch, costing w up to ε·q² (q² = b u0²/g): there it is sinh(d)·cosh(s_θ + s)
+//!   + d, d = s_θ - s, every term without cancellation (`w_of`).
+//! - There, too, the integrands of x and y reach u0² cosh s_θ at the launch, only
+//!   s* - s_θ ≈ 1/(2q²) from their singularity, and a node (or a panel's end) misplaced
+//!   by an ulp of s_θ would move x by u0² cosh s_θ·ulp(s_θ)/g (2.5e-12 relative at b = 5,
+//!   300 m/s): the nodes are placed by their distance d from the launch (`node_values`).
+//!
+//! Lanes choose these forms for themselves, so a batch stays bit-identical to single
+//! flights; batches without a strong-drag lane run the plain forms only.
+//!
+//! **Accuracy.** Against `tests/data/hodograph-grid.csv` (mpmath; b 1e-6 to 1 1/m, u0
+//! 0.1 to 1e4 m/s, elevations 0.01° to 89.999° up and down, catch heights above and
+//! below) wherever [`Hodograph::applies`], every quantity relative to itself: at most
+//! 2.5e-14 (at 89.999°, where the integrands grow like e^{2s} up to s_θ = 11.6), 3.4e-15
+//! below 0.1°, 1.3e-14 at q² ≥ 1e3 (`tests/hodograph_catch.rs`).
+//!
+//! [`Hodograph::flights`] and [`Hodograph::flights_to`] fly eight launches in lockstep,
+//! structure-of-arrays (one AVX-512 register or two AVX2 registers per quantity, chosen
+//! at run time): each lane keeps its own panels, node counts and Halley iterates, so the
+//! results are bit-identical to [`Hodograph::flight`] and [`Hodograph::flight_to`]; the
+//! logarithms are a branch-free fdlibm `log` (`lanes::ln_one`) for the same reason.
 //!
 //! Source: L. Euler (1753); H. Lamb, *Dynamics* (1923), §88; the hodograph form as in
 //! P. S. Chudinov, "Analytical investigation of point mass motion in midair", Eur. J.
@@ -56,6 +87,12 @@ const DEFAULT_TOLERANCE: f64 = 1e-14;
 
 /// Launches flown side by side by [`Hodograph::flights`].
 const BATCH: usize = 8;
+
+/// A Halley step at most this fraction of the scale on which the integrands vary (0.5,
+/// their growth like e^{2|s|}, or the distance to s*) is integrated by three Gauss nodes:
+/// error about 3.6e-4·(h/L)⁶ of the step's own integral (Cauchy's estimate), below 1e-18
+/// of the flight's.
+const SHORT_STEP: f64 = 0.01;
 
 /// Extra factor on the tolerance for the singularity criteria.
 const SING_MARGIN: f64 = 1e-2;
@@ -300,9 +337,9 @@ fn node_values<const PRECISE: bool>(
 
 /// The values at one s, with what the landing search needs.
 #[inline(always)]
-fn point_of(c: &Consts, s: f64) -> Point {
+fn point_of<const PRECISE: bool>(c: &Consts, s: f64) -> Point {
     let (sh, ch) = lanes::sinh_cosh_one(s);
-    let w = w_of::<true>(c, s, c.s_theta - s, sh, ch);
+    let w = w_of::<PRECISE>(c, s, c.s_theta - s, sh, ch);
     let inv_w = 1.0 / w;
     let fx = inv_w * ch;
     let fy = fx * sh;
@@ -975,6 +1012,16 @@ impl<const N: usize> Batch<N> {
     /// The integrand values at s on every lane.
     #[inline(always)]
     fn point(&self, s: &[f64; N]) -> PointN<N> {
+        // as in `integrate`: the form without cancellation only when a lane needs it
+        if self.precise.iter().any(|&p| p) {
+            self.point_with::<true>(s)
+        } else {
+            self.point_with::<false>(s)
+        }
+    }
+
+    #[inline(always)]
+    fn point_with<const PRECISE: bool>(&self, s: &[f64; N]) -> PointN<N> {
         let mut p = PointN {
             ft: [0.0; N],
             fx: [0.0; N],
@@ -985,7 +1032,7 @@ impl<const N: usize> Batch<N> {
             inv_w: [0.0; N],
         };
         for l in 0..N {
-            let q = point_of(&self.consts(l), s[l]);
+            let q = point_of::<PRECISE>(&self.consts(l), s[l]);
             p.ft[l] = q.ft;
             p.fx[l] = q.fx;
             p.fy[l] = q.fy;
@@ -995,6 +1042,45 @@ impl<const N: usize> Batch<N> {
             p.inv_w[l] = q.inv_w;
         }
         p
+    }
+
+    /// ∫_lo^hi on every lane by the three-node Gauss rule (error h⁷ f⁽⁶⁾/2016000): for
+    /// the short Halley steps, within [`SHORT_STEP`] of the scale on which the
+    /// integrands vary, where it is exact to rounding.
+    #[inline(always)]
+    fn three_nodes(&self, lo: &[f64; N], hi: &[f64; N]) -> SumsN<N> {
+        if self.precise.iter().any(|&p| p) {
+            self.three_nodes_with::<true>(lo, hi)
+        } else {
+            self.three_nodes_with::<false>(lo, hi)
+        }
+    }
+
+    #[inline(always)]
+    fn three_nodes_with<const PRECISE: bool>(&self, lo: &[f64; N], hi: &[f64; N]) -> SumsN<N> {
+        // sqrt(3/5), and the weights 5/9 and 8/9
+        const X: f64 = 0.774_596_669_241_483_4;
+        let mut mid = [0.0; N];
+        let mut half = [0.0; N];
+        let mut dmid = [0.0; N];
+        for l in 0..N {
+            mid[l] = 0.5 * (lo[l] + hi[l]);
+            half[l] = 0.5 * (hi[l] - lo[l]);
+            dmid[l] = (self.s_theta[l] - hi[l]) + half[l];
+        }
+        let mut out = SumsN::zero();
+        let (mut t, mut x, mut y) = ([0.0; N], [0.0; N], [0.0; N]);
+        for (xi, wi) in [(-X, 5.0 / 9.0), (X, 5.0 / 9.0), (0.0, 8.0 / 9.0)] {
+            self.add_node::<PRECISE>(
+                &mid, &half, &dmid, &[xi; N], &[wi; N], &mut t, &mut x, &mut y,
+            );
+        }
+        for l in 0..N {
+            out.t[l] = half[l] * t[l];
+            out.x[l] = half[l] * x[l];
+            out.y[l] = half[l] * y[l];
+        }
+        out
     }
 
     /// Adds w·(the three integrands) at the nodes mid + half·x of every lane.
@@ -1245,17 +1331,27 @@ fn flights_raw<const N: usize>(
         }
         let p_new = bt.point(&s_new);
         // ∫_{s_l}^{s_new}, subtracted: on so short a last step the trapezoid rule (error
-        // step³ f''/12, below 1e-18 relative) from the two end values, else Gauss.
+        // step³ f''/12, below 1e-18 relative) from the two end values; on a short step
+        // three Gauss nodes; else the panels of `integrate`.
         let mut lo = [0.0; N];
         let mut hi = [0.0; N];
         let mut gauss = [false; N];
+        let mut short = [false; N];
         for l in 0..N {
             lo[l] = s_new[l].min(s_l[l]);
             hi[l] = s_new[l].max(s_l[l]);
-            gauss[l] = !done[l] && !last[l];
+            let busy = !done[l] && !last[l];
+            let scale = SHORT_STEP * (bt.s_star[l] - hi[l]).min(0.5);
+            short[l] = busy && hi[l] - lo[l] <= scale;
+            gauss[l] = busy && !short[l];
         }
         let gs = if gauss.iter().any(|&x| x) {
             bt.integrate(plan, nodes, &lo, &hi, &gauss)
+        } else {
+            SumsN::zero()
+        };
+        let g3 = if short.iter().any(|&x| x) {
+            bt.three_nodes(&lo, &hi)
         } else {
             SumsN::zero()
         };
@@ -1269,10 +1365,13 @@ fn flights_raw<const N: usize>(
                     hw * (p.fx[l] + p_new.fx[l]),
                     hw * (p.fy[l] + p_new.fy[l]),
                 )
-            } else if back {
-                (-gs.t[l], -gs.x[l], -gs.y[l])
             } else {
-                (gs.t[l], gs.x[l], gs.y[l])
+                let gs = if short[l] { &g3 } else { &gs };
+                if back {
+                    (-gs.t[l], -gs.x[l], -gs.y[l])
+                } else {
+                    (gs.t[l], gs.x[l], gs.y[l])
+                }
             };
             if !done[l] {
                 down.t[l] -= ct;
@@ -1337,49 +1436,57 @@ fn flights_with<const N: usize>(
     })
 }
 
-/// Flies N launches to their catch heights, as [`Hodograph::flight_to`] reports them
-/// (inputs already checked).
+/// Flies N launches to their catch heights into `out` (its first min(N, out.len())
+/// lanes), as [`Hodograph::flight_to`] reports them; lanes marked `bad` failed their
+/// checks (their inputs are a filler) and get the error of [`launch_error`].
 #[inline(always)]
-fn flights_to_with<const N: usize>(
+#[allow(clippy::too_many_arguments)]
+fn flights_to_into<const N: usize>(
     plan: &Plan,
     nodes: &mut Nodes<N>,
     g: f64,
     b: f64,
-    vx: &[f64; N],
-    vy: &[f64; N],
-    h: &[f64; N],
-) -> [Result<PlanarFlight, FlightError>; N] {
+    v: (&[f64; N], &[f64; N], &[f64; N]),
+    bad: &[bool; N],
+    given: &[(f64, f64, f64)],
+    out: &mut [Result<PlanarFlight, FlightError>],
+) {
+    let (vx, vy, h) = v;
     let r = flights_raw(plan, nodes, g, b, vx, vy, h);
-    let mut out = [[0.0; N]; 6];
+    let mut q = [[0.0; N]; 6];
     #[allow(clippy::needless_range_loop)] // lane l of six outputs from four inputs
     for l in 0..N {
         let u = r.p.inv_w[l].sqrt();
-        out[0][l] = (r.up.t[l] + r.down.t[l]) / g;
-        out[1][l] = r.up.t[l] / g;
-        out[2][l] = r.up.y[l] / g;
-        out[3][l] = (r.up.x[l] + r.down.x[l]) / g;
-        out[4][l] = u;
+        q[0][l] = (r.up.t[l] + r.down.t[l]) / g;
+        q[1][l] = r.up.t[l] / g;
+        q[2][l] = r.up.y[l] / g;
+        q[3][l] = (r.up.x[l] + r.down.x[l]) / g;
+        q[4][l] = u;
         // u tan φ_L, tan φ = sinh s
-        out[5][l] = u * r.p.sh[l];
+        q[5][l] = u * r.p.sh[l];
     }
-    std::array::from_fn(|l| {
-        let rising = vy[l] > 0.0;
-        if r.unreachable[l] {
-            return Err(FlightError::CatchUnreachable {
+    for (l, o) in out.iter_mut().enumerate().take(N) {
+        *o = if bad[l] {
+            let (x, y, z) = given[l];
+            Err(launch_error(x, y, z))
+        } else if r.unreachable[l] {
+            Err(FlightError::CatchUnreachable {
                 catch_height_m: h[l],
-                apex_height_m: rising.then_some(out[2][l]),
+                apex_height_m: (vy[l] > 0.0).then_some(q[2][l]),
                 elevation_deg: vy[l].atan2(vx[l]).to_degrees(),
-            });
-        }
-        Ok(PlanarFlight {
-            flight_time_s: out[0][l],
-            apex_time_s: rising.then_some(out[1][l]),
-            apex_height_m: rising.then_some(out[2][l]),
-            distance_m: out[3][l],
-            landing_vx_m_s: out[4][l],
-            landing_vy_m_s: out[5][l],
-        })
-    })
+            })
+        } else {
+            let rising = vy[l] > 0.0;
+            Ok(PlanarFlight {
+                flight_time_s: q[0][l],
+                apex_time_s: rising.then_some(q[1][l]),
+                apex_height_m: rising.then_some(q[2][l]),
+                distance_m: q[3][l],
+                landing_vx_m_s: q[4][l],
+                landing_vy_m_s: q[5][l],
+            })
+        };
+    }
 }
 
 #[inline(always)]
@@ -1405,31 +1512,69 @@ fn flights_slice(plan: &Plan, g: f64, b: f64, v: &[(f64, f64)], out: &mut [Fligh
 
 /// The checks of one launch to a catch height: vx > 0 and finite, vy finite, h in
 /// [`Param::CatchHeight`]'s range; a level or downward launch needs h < 0.
+#[inline(always)]
 fn check_launch_to(vx: f64, vy: f64, h: f64) -> Result<(), FlightError> {
-    Param::HorizontalVelocity.check(vx)?;
+    // the common case in a few comparisons, the errors below
+    const CATCH: crate::param::Range = Param::CatchHeight.range();
+    if vx > 0.0
+        && vx < f64::INFINITY
+        && vy.is_finite()
+        && CATCH.contains(h)
+        && (vy > 0.0 || h < 0.0)
+    {
+        return Ok(());
+    }
+    Err(launch_error(vx, vy, h))
+}
+
+/// Why a launch fails [`check_launch_to`] (only called when it does).
+#[cold]
+fn launch_error(vx: f64, vy: f64, h: f64) -> FlightError {
+    if let Err(e) = Param::HorizontalVelocity.check(vx) {
+        return e.into();
+    }
     if vx == 0.0 {
-        return Err(FlightError::Unsupported {
+        return FlightError::Unsupported {
             model: "quadratic",
             what: "a vertical launch (vx = 0) by the hodograph (its closed form is the model's)",
-        });
+        };
     }
-    if !vy.is_finite() {
-        return Err(Param::Elevation.check(f64::NAN).unwrap_err().into());
+    if let Err(e) = Param::Elevation.check(if vy.is_finite() { 0.0 } else { f64::NAN }) {
+        return e.into();
     }
-    Param::CatchHeight.check(h)?;
-    if vy <= 0.0 && h >= 0.0 {
-        return Err(FlightError::CatchUnreachable {
-            catch_height_m: h,
-            apex_height_m: None,
-            elevation_deg: vy.atan2(vx).to_degrees(),
-        });
+    if let Err(e) = Param::CatchHeight.check(h) {
+        return e.into();
     }
-    Ok(())
+    // what is left: a level or downward launch with h ≥ 0
+    FlightError::CatchUnreachable {
+        catch_height_m: h,
+        apex_height_m: None,
+        elevation_deg: vy.atan2(vx).to_degrees(),
+    }
 }
 
 /// A stand-in for a launch that failed its checks, so that its lane flies something
 /// harmless in lockstep (its result is discarded).
 const FILLER: (f64, f64, f64) = (1.0, 1.0, 0.0);
+
+/// The lanes of up to N launches: their components, with a filler where a launch fails
+/// its checks (marked bad) or is missing.
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn lanes_of<const N: usize>(v: &[(f64, f64, f64)]) -> ([f64; N], [f64; N], [f64; N], [bool; N]) {
+    let mut vx = [FILLER.0; N];
+    let mut vy = [FILLER.1; N];
+    let mut h = [FILLER.2; N];
+    let mut bad = [false; N];
+    for (l, &(x, y, z)) in v.iter().enumerate().take(N) {
+        if check_launch_to(x, y, z).is_ok() {
+            (vx[l], vy[l], h[l]) = (x, y, z);
+        } else {
+            bad[l] = true;
+        }
+    }
+    (vx, vy, h, bad)
+}
 
 /// Flies every launch `(vx, vy, h)` of `v` to its catch into `out` (the shorter of the
 /// two), BATCH at a time; launches that fail their checks get the error, and lanes
@@ -1446,21 +1591,8 @@ fn flights_to_slice(
     let (v, out) = (&v[..n], &mut out[..n]);
     let mut nodes = Nodes::new();
     for (vi, oi) in v.chunks(BATCH).zip(out.chunks_mut(BATCH)) {
-        let checked: [Result<(), FlightError>; BATCH] = std::array::from_fn(|l| match vi.get(l) {
-            Some(&(vx, vy, h)) => check_launch_to(vx, vy, h),
-            None => Ok(()),
-        });
-        let lane = |l: usize| match (vi.get(l), &checked[l]) {
-            (Some(&x), Ok(())) => x,
-            _ => FILLER,
-        };
-        let vx: [f64; BATCH] = std::array::from_fn(|l| lane(l).0);
-        let vy: [f64; BATCH] = std::array::from_fn(|l| lane(l).1);
-        let h: [f64; BATCH] = std::array::from_fn(|l| lane(l).2);
-        let f = flights_to_with::<BATCH>(plan, &mut nodes, g, b, &vx, &vy, &h);
-        for ((o, r), c) in oi.iter_mut().zip(f).zip(checked) {
-            *o = c.and(r);
-        }
+        let (vx, vy, h, bad) = lanes_of::<BATCH>(vi);
+        flights_to_into::<BATCH>(plan, &mut nodes, g, b, (&vx, &vy, &h), &bad, vi, oi);
     }
 }
 
@@ -1475,7 +1607,20 @@ fn flight_to_with(
     h: f64,
 ) -> Result<PlanarFlight, FlightError> {
     check_launch_to(vx, vy, h)?;
-    let [r] = flights_to_with::<1>(plan, &mut Nodes::new(), g, b, &[vx], &[vy], &[h]);
+    let mut out = [Ok(PlanarFlight::default())];
+    let one = [(vx, vy, h)];
+    let ([x], [y], [z], bad) = lanes_of::<1>(&one);
+    flights_to_into::<1>(
+        plan,
+        &mut Nodes::new(),
+        g,
+        b,
+        (&[x], &[y], &[z]),
+        &bad,
+        &one,
+        &mut out,
+    );
+    let [r] = out;
     r
 }
 
