@@ -197,8 +197,7 @@ fn item03_pattern_results_are_finite_or_refused() {
     refused(
         &["pattern", "z", "--beat", "10", "--gravity", "1e4"],
         &[
-            "it needs a launch speed of 1750000 m/s",
-            "a launch speed must be in [0.000001, 100000] m/s",
+            "launch speed must be in [0.000001, 100000] m/s, got 1750000",
             "--beat",
         ],
     );

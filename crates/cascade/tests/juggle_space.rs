@@ -254,12 +254,10 @@ fn quadratic_aims_match_the_40_digit_reference() {
 }
 
 /// In the paper's plane (the default hands) every plan is the planar design it always
-/// was: speed and elevation equal `launch_for_time_and_distance` over the x distance,
-/// the azimuth is 0 or 180°, the distance the signed x distance, and the velocity has no
-/// z component. Ideal and linear drag aim in closed form, the same one the design uses:
-/// equal to 2e-15 relative. Quadratic drag is aimed by `Space::aim`'s Newton, which
-/// converges on the model's state (the integrator), while the design converged on its
-/// flight summary (the hodograph); the two agree to about 1e-11 relative, so 1e-10.
+/// was: speed and elevation equal `launch_for_time_and_distance` over the x distance (to
+/// 2e-15: the launch velocity is turned into its azimuth and back), the azimuth is 0 or
+/// 180°, the distance the signed x distance, and the velocity has no z component: ideal,
+/// linear and quadratic drag, the old planar results unchanged.
 #[test]
 fn planar_plans_are_the_planar_design() {
     for (model, tol) in [
@@ -267,7 +265,7 @@ fn planar_plans_are_the_planar_design() {
         (Model::Linear(LinearDrag::new(G, 0.05).unwrap()), 2e-15),
         (
             Model::Quadratic(QuadraticDrag::new(G, 0.0078).unwrap()),
-            1e-10,
+            2e-15,
         ),
     ] {
         let j = juggle("b97531", 0.25, 0.2, Hands::default(), model);

@@ -458,23 +458,29 @@ pub struct ThrowPlan {
 /// this relative residual (as the planar design accepts its launches).
 const MAX_RESIDUAL: f64 = 1e-9;
 
-/// The launch that carries a ball from `from` to `to` in `t` under `space`'s model:
-/// [`Space::aim`] (closed form for the ideal and linear models, Newton with the exact
-/// Jacobian for quadratic drag and the ball). A model of one's own that has neither
-/// closed forms nor a [`drag law`](FlightModel::drag_law) cannot be aimed
-/// ([`FlightError::Unsupported`]); its throws caught at release height get the planar
-/// design, [`launch_for_time_and_distance`] along the horizontal direction of the throw,
-/// which is the same problem, so that every [`FlightModel`] still juggles in the plane.
+/// The launch that carries a ball from `from` to `to` in `t` under `space`'s model.
+///
+/// A throw in the paper's plane (caught at release height, no depth between the hands, no
+/// wind) gets the planar design, [`launch_for_time_and_distance`], as it always has: the
+/// same launches to the last digit as before patterns had hands in space, and for quadratic
+/// drag converged on the hodograph's flight (1e-14) rather than on the integrated state
+/// (1e-11). Every other throw is aimed by [`Space::aim`] (closed form for the ideal and
+/// linear models, Newton with the exact Jacobian for quadratic drag and the ball). A model
+/// of one's own that has neither closed forms nor a [`drag law`](FlightModel::drag_law)
+/// cannot be aimed ([`FlightError::Unsupported`]) and juggles in the plane only.
 fn aim<M: FlightModel>(
     space: &Space<M>,
     from: Vec3,
     to: Vec3,
     t: f64,
 ) -> Result<Launch3, AimError> {
-    match space.aim(from, to, t) {
-        Err(FlightError::Unsupported { .. }) if to[1] == from[1] => in_plane(space, from, to, t),
-        r => Ok(Launch3::from_velocity(r?.launch_velocity_m_s)?),
+    let planar = to[1] == from[1] && to[2] == from[2] && space.wind_m_s() == [0.0; 3];
+    if planar {
+        return in_plane(space, from, to, t);
     }
+    Ok(Launch3::from_velocity(
+        space.aim(from, to, t)?.launch_velocity_m_s,
+    )?)
 }
 
 /// The planar design of a throw caught at release height, turned to its direction.
