@@ -212,24 +212,28 @@ fn reference_3d_flights_without_wind() {
     assert!(n >= 4, "only {n} rows");
 }
 
-/// The whole precision grid (b 1e-6..1 1/m, u0 0.1..1e4 m/s, elevations -89.999°..
+/// The whole precision grid (b 1e-6..50 1/m, a few launches at 1e3 and 1e4, u0 0.1..1e4 m/s, elevations -89.999°..
 /// 89.999° with ±1e-6° and 0, catch heights 0, ±H/2, -5H or -l, -10l) wherever
-/// `Hodograph::applies`, every quantity relative to itself: within 3e-14 (measured
-/// 2.5e-14, the landing vy of a 6 m/s throw at 89.999° caught above the release: the
+/// `Hodograph::applies`, every quantity relative to itself: within 5e-14 (measured
+/// 3.0e-14, the apex of a 0.1 m/s throw at 89.9° under b = 5; 2.5e-14 at 89.999°: the
 /// integrands grow like e^{2s} up to s_θ = 11.6 there).
 #[test]
 fn precision_grid_within_its_documented_bound() {
-    assert_grid("whole grid", 3e-14, |_| true);
+    assert_grid("whole grid", 5e-14, |_| true);
 }
 
 /// The quadratic-drag model (hodograph where it applies, else the vertical closed forms
 /// or the integrator at its default tolerance) over every row of the grid, the landing
 /// velocity's components relative to the landing speed (a steep catch's horizontal part
-/// has decayed to e^{s_L} of it): within 1e-9, the integrator's bound (issue 12).
+/// has decayed to e^{s_L} of it). Up to q² = b u0²/g = 1e6 within 1e-9, the integrator's
+/// bound (issue 12). Beyond (drag beyond 1e6 g at launch), a near-vertical throw's
+/// millimetre distance is held only to the integrator's absolute floor in the horizontal
+/// scale vx·V/g, which its distance undershoots by the launch's deceleration: within 1e-7
+/// (measured 4.1e-8, b = 50 at 1e4 m/s and 89.999°).
 #[test]
 fn the_model_over_the_whole_grid() {
     use cascade::flight::{Catch, FlightModel, QuadraticDrag};
-    let mut worst = (0.0f64, String::new());
+    let mut worst = [(0.0f64, String::new()), (0.0f64, String::new())];
     let mut integrated = 0;
     for r in &grid() {
         let m = QuadraticDrag::new(r.g, r.b).unwrap();
@@ -244,6 +248,7 @@ fn the_model_over_the_whole_grid() {
         integrated += usize::from(!Hodograph::applies(r.g, r.b, r.vx, r.vy));
         let (ex, ey) = (r.expected[4].unwrap(), r.expected[5].unwrap());
         let speed = ex.hypot(ey);
+        let w = &mut worst[usize::from(q2(r) > 1e6)];
         for (i, (a, e)) in quantities(&f).into_iter().zip(r.expected).enumerate() {
             let err = match (a, e) {
                 (Some(a), Some(e)) if i >= 4 => (a - e).abs() / speed,
@@ -251,25 +256,28 @@ fn the_model_over_the_whole_grid() {
                 (None, None) => 0.0,
                 _ => f64::INFINITY,
             };
-            if err > worst.0 || err.is_nan() {
-                worst = (err, format!("{} at {}", NAMES[i], r.label));
+            if err > w.0 || err.is_nan() {
+                *w = (err, format!("{} at {}", NAMES[i], r.label));
             }
         }
     }
     eprintln!(
-        "the model over the grid ({integrated} rows integrated): worst {:.2e} ({})",
-        worst.0, worst.1
+        "the model over the grid ({integrated} rows integrated): worst {:.2e} up to q² = 1e6 \
+         ({}), {:.2e} beyond ({})",
+        worst[0].0, worst[0].1, worst[1].0, worst[1].1
     );
     assert!(integrated > 0);
-    assert!(worst.0 <= 1e-9, "{}: {:e}", worst.1, worst.0);
+    assert!(worst[0].0 <= 1e-9, "{}: {:e}", worst[0].1, worst[0].0);
+    assert!(worst[1].0 <= 1e-7, "{}: {:e}", worst[1].1, worst[1].0);
 }
 
 /// Low launch angles (0.01° to 0.1°, up and down; below 0.01° the model integrates, see
 /// `the_model_over_the_whole_grid`): the relative error no longer grows like 1e-16/θ
-/// (s_θ = ln(tan θ + sec θ) lost ε/θ, 7.9e-9 at 1e-6°); within 5e-15 (measured 3.4e-15).
+/// (s_θ = ln(tan θ + sec θ) lost ε/θ, 7.9e-9 at 1e-6°); within 2e-14 (measured 1.1e-14,
+/// at b = 50 and 300 m/s; 3.4e-15 for b ≤ 1).
 #[test]
 fn low_angles_keep_full_precision() {
-    assert_grid("low angles", 5e-15, |r| {
+    assert_grid("low angles", 2e-14, |r| {
         let t = (r.vy / r.vx).abs();
         t > 0.0 && t < 2e-3
     });
@@ -280,21 +288,21 @@ fn low_angles_keep_full_precision() {
 /// the launch keep it at the precision of weak drag (it was 3e-12 to 6e-10).
 #[test]
 fn strong_drag_keeps_full_precision() {
-    assert_grid("strong drag", 3e-14, |r| q2(r) >= 1e3);
+    assert_grid("strong drag", 5e-14, |r| q2(r) >= 1e3);
 }
 
 /// Level and downward launches (no apex: both apex fields None, checked as part of the
 /// error), caught below the release.
 #[test]
 fn level_and_downward_launches() {
-    assert_grid("level and downward", 3e-14, |r| r.vy <= 0.0);
+    assert_grid("level and downward", 5e-14, |r| r.vy <= 0.0);
 }
 
 /// Upward launches caught above the release (half way up to the apex) and below it.
 #[test]
 fn catches_above_and_below_the_release() {
-    assert_grid("caught above", 3e-14, |r| r.vy > 0.0 && r.h > 0.0);
-    assert_grid("caught below", 3e-14, |r| r.vy > 0.0 && r.h < 0.0);
+    assert_grid("caught above", 5e-14, |r| r.vy > 0.0 && r.h > 0.0);
+    assert_grid("caught below", 5e-14, |r| r.vy > 0.0 && r.h < 0.0);
 }
 
 /// Without drag the hodograph is the ideal flight: closed forms at a catch height,
