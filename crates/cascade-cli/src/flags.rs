@@ -87,6 +87,15 @@ pub fn user_error(e: &(dyn Error + 'static), overrides: &[(Param, &'static str)]
             };
             return UserError(format!("{flags}: {text}"));
         }
+        if let Some(FlightError::AimUnreachable { flight_time_s, .. }) =
+            cur.downcast_ref::<FlightError>()
+        {
+            let flags = match flight_time_s {
+                Some(_) => "--from, --to and --flight-time",
+                None => "--from, --to and --speed",
+            };
+            return UserError(format!("{flags}: {text}"));
+        }
         match cur.source() {
             Some(s) if s.to_string() == text => cur = s,
             _ => break,

@@ -329,6 +329,12 @@ fn bad_input_names_the_flag_value_and_why() {
         (&["throw", "--speed", "3", "--angle", "50", "--wind", "1,0,0"], "--wind needs a drag model"),
         (&["aim", "--from", "0,0,0", "--to", "1,0,0", "--flight-time", "0"], "--flight-time must be > 0 s and finite, got 0"),
         (&["aim", "--from", "0,0,0", "--to", "1,0"], "'--to <X,Y,Z>': needs three numbers"),
+        // unreachable aims: the least speed to 10 m is sqrt(g d) = 9.902853 m/s (at 45°, in
+        // sqrt(2) d/u = 1.428087 s); 1000 m in 1 ms needs 1e6 m/s, beyond the launch speeds
+        (&["aim", "--from", "0,0,0", "--to", "10,0,0", "--speed", "3"], "--from, --to and --speed: cannot aim from (0, 0, 0) m to (10, 0, 0) m at 3 m/s: the least launch speed that reaches it is 9.902853 m/s (in 1.428087 s)"),
+        (&["aim", "--from", "0,0,0", "--to", "1000,0,0", "--flight-time", "0.001"], "--from, --to and --flight-time: cannot aim from (0, 0, 0) m to (1000, 0, 0) m in 0.001 s: it needs a launch speed of 1000000 m/s, and a launch speed must be in [0.000001, 100000] m/s"),
+        // a catch above the apex (6 m/s at 50°: v² sin²θ/2g = 1.0771 m)
+        (&["throw", "--speed", "6", "--angle", "50", "--catch-height", "2"], "--catch-height: the catch height 2 m is not below the apex, 1.07710926"),
     ];
     for (args, want) in cases {
         let out = cascade(args);
