@@ -569,15 +569,14 @@ fn aimed<M: FlightModel>(
         let want = [to[0] - from[0], to[2] - from[2]];
         let got = f.landing_position_m;
         let miss = (got[0] - want[0]).hypot(got[2] - want[1]);
-        let d = want[0].hypot(want[1]);
-        let scale = if d > 0.0 {
-            d
-        } else {
-            f.apex_height_m
-                .unwrap_or(0.0)
-                .max((to[1] - from[1]).abs())
-                .max(f64::MIN_POSITIVE)
-        };
+        // judged against the flight's size, as the planar design judges its catches: a
+        // near-vertical throw's horizontal distance is only good to 1e-16/cos θ of it
+        // (its vx comes from an elevation rounded next to 90°)
+        let scale = want[0]
+            .hypot(want[1])
+            .max(f.apex_height_m.unwrap_or(0.0))
+            .max((to[1] - from[1]).abs())
+            .max(f64::MIN_POSITIVE);
         Ok(Aimed {
             launch,
             apex_height_m: f.apex_height_m,
