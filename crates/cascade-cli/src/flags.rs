@@ -76,24 +76,20 @@ pub fn user_error(e: &(dyn Error + 'static), overrides: &[(Param, &'static str)]
             }
             break;
         }
-        if let Some(FlightError::CatchUnreachable { apex_height_m, .. }) =
-            cur.downcast_ref::<FlightError>()
-        {
-            // the flags that set the catch: the height, and for a throw that never
-            // rises its elevation too
-            let flags = match apex_height_m {
-                Some(_) => "--catch-height",
-                None => "--angle and --catch-height",
-            };
-            return UserError(format!("{flags}: {text}"));
-        }
-        if let Some(FlightError::AimUnreachable { flight_time_s, .. }) =
-            cur.downcast_ref::<FlightError>()
-        {
-            let flags = match flight_time_s {
-                Some(_) => "--from, --to and --flight-time",
-                None => "--from, --to and --speed",
-            };
+        // the flags that set an unreachable catch or aim: the catch height (and for a
+        // throw that never rises its elevation too); the points and the time or speed
+        let flags = match cur.downcast_ref::<FlightError>() {
+            Some(FlightError::CatchUnreachable { apex_height_m, .. }) => match apex_height_m {
+                Some(_) => Some("--catch-height"),
+                None => Some("--angle and --catch-height"),
+            },
+            Some(FlightError::AimUnreachable { flight_time_s, .. }) => match flight_time_s {
+                Some(_) => Some("--from, --to and --flight-time"),
+                None => Some("--from, --to and --speed"),
+            },
+            _ => None,
+        };
+        if let Some(flags) = flags {
             return UserError(format!("{flags}: {text}"));
         }
         match cur.source() {
