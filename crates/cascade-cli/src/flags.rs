@@ -4,9 +4,11 @@
 //! in a [`ParamError`]; here it is only renamed: "--speed must be in [0.000001, 100000] m/s,
 //! got -1". No range is written in the CLI.
 
-use crate::UserError;
+use crate::{ErrorKind, UserError};
 use cascade::flight::FlightError;
+use cascade::noise::MergeError;
 use cascade::param::{Param, ParamError};
+use cascade::pattern::siteswap::{InvalidSiteswap, ParseError, PatternError};
 use std::error::Error;
 
 /// The flag that sets each parameter, where one does.
@@ -68,11 +70,12 @@ pub fn flag_of(p: Param, overrides: &[(Param, &'static str)]) -> Option<&'static
 /// stands for the parameter; otherwise the library's message as it is.
 pub fn user_error(e: &(dyn Error + 'static), overrides: &[(Param, &'static str)]) -> UserError {
     let text = e.to_string();
+    let kind = kind_of(e);
     let mut cur = e;
     loop {
         if let Some(p) = cur.downcast_ref::<ParamError>() {
             if let Some(flag) = flag_of(p.parameter, overrides) {
-                return UserError(p.message_for(flag));
+                return UserError::new(p.message_for(flag));
             }
             break;
         }
@@ -90,14 +93,45 @@ pub fn user_error(e: &(dyn Error + 'static), overrides: &[(Param, &'static str)]
             _ => None,
         };
         if let Some(flags) = flags {
-            return UserError(format!("{flags}: {text}"));
+            return UserError::of(ErrorKind::Unreachable, format!("{flags}: {text}"));
         }
         match cur.source() {
             Some(s) if s.to_string() == text => cur = s,
             _ => break,
         }
     }
-    UserError(text)
+    UserError::of(kind, text)
+}
+
+/// The kind of a library error: that of the first error in its chain of sources that
+/// has one (a parameter, a siteswap, an unreachable flight, a merge, a file), else
+/// [`ErrorKind::Other`].
+fn kind_of(e: &(dyn Error + 'static)) -> ErrorKind {
+    let mut cur = Some(e);
+    while let Some(c) = cur {
+        if c.is::<ParamError>() {
+            return ErrorKind::Parameter;
+        }
+        if c.is::<ParseError>() || c.is::<InvalidSiteswap>() || c.is::<PatternError>() {
+            return ErrorKind::Siteswap;
+        }
+        if let Some(
+            FlightError::CatchUnreachable { .. }
+            | FlightError::AimUnreachable { .. }
+            | FlightError::NoCatch { .. },
+        ) = c.downcast_ref::<FlightError>()
+        {
+            return ErrorKind::Unreachable;
+        }
+        if c.is::<MergeError>() {
+            return ErrorKind::Merge;
+        }
+        if c.is::<std::io::Error>() {
+            return ErrorKind::Io;
+        }
+        cur = c.source();
+    }
+    ErrorKind::Other
 }
 
 /// A parameter error as the user sees it, with per-command flag names.
@@ -124,7 +158,7 @@ mod tests {
     fn wrapped_parameter_error_names_the_flag() {
         let e = cascade::flight::Launch::from_degrees(-1.0, 50.0).unwrap_err();
         assert_eq!(
-            UserError::from(e).0,
+            UserError::from(e).message,
             "--speed must be in [0.000001, 100000] m/s, got -1"
         );
     }

@@ -52,16 +52,15 @@ pub struct FlightsArgs {
 pub fn run(a: FlightsArgs) -> Result<(), UserError> {
     let space = a.wind.space(a.model.model()?)?;
     if a.chunk_rows == 0 {
-        return Err(UserError("--chunk-rows must be >= 1, got 0".into()));
+        return Err(UserError::new("--chunk-rows must be >= 1, got 0"));
     }
-    let input: Box<dyn Read + Send> =
-        if a.input.as_os_str() == "-" {
-            Box::new(std::io::stdin())
-        } else {
-            Box::new(std::fs::File::open(&a.input).map_err(|e| {
-                UserError(format!("cannot open --input {}: {e}", a.input.display()))
-            })?)
-        };
+    let input: Box<dyn Read + Send> = if a.input.as_os_str() == "-" {
+        Box::new(std::io::stdin())
+    } else {
+        Box::new(std::fs::File::open(&a.input).map_err(|e| {
+            UserError::io(format!("cannot open --input {}: {e}", a.input.display()))
+        })?)
+    };
     let mut sink = Sink::open(&a.output)?;
     match fly_space_csv(input, sink.writer(), &space, a.chunk_rows) {
         Ok(_) => sink.finish(),
@@ -71,13 +70,13 @@ pub fn run(a: FlightsArgs) -> Result<(), UserError> {
             let path = a.input.display();
             Err(match e {
                 TableError::Header(e) => {
-                    UserError(format!("cannot read the header of --input {path}: {e}"))
+                    UserError::io(format!("cannot read the header of --input {path}: {e}"))
                 }
                 e @ TableError::MissingColumn { .. } => {
-                    UserError(format!("--input {path} has {e}"))
+                    UserError::new(format!("--input {path} has {e}"))
                 }
                 TableError::Write(e) => return crate::output::check_write(Err(e)),
-                e => UserError(e.to_string()),
+                e => UserError::new(e.to_string()),
             })
         }
     }

@@ -142,7 +142,7 @@ fn expr_error(flag: &str, src: &str, e: ExprError) -> UserError {
     if end < chars.len() {
         line.push('…');
     }
-    UserError(format!("{flag}: {e}\n  {line}\n  {}^", " ".repeat(caret)))
+    UserError::new(format!("{flag}: {e}\n  {line}\n  {}^", " ".repeat(caret)))
 }
 
 /// A user's value in a message: at most 40 characters of it.
@@ -160,33 +160,36 @@ fn pairs(flag: &str, s: &str) -> Result<Vec<(String, f64)>, UserError> {
     let mut out = Vec::new();
     for item in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
         let (n, v) = item.split_once('=').ok_or_else(|| {
-            UserError(format!(
+            UserError::new(format!(
                 "{flag}: expected name=value, got '{}'",
                 short(item)
             ))
         })?;
         let (n, v) = (n.trim(), v.trim());
         if !is_name(n) {
-            return Err(UserError(format!(
+            return Err(UserError::new(format!(
                 "{flag}: '{}' is not a valid name",
                 short(n)
             )));
         }
         let x: f64 = v.parse().map_err(|_| {
-            UserError(format!(
+            UserError::new(format!(
                 "{flag}: {} must be a number, got '{}'",
                 short(n),
                 short(v)
             ))
         })?;
         if !x.is_finite() {
-            return Err(UserError(format!(
+            return Err(UserError::new(format!(
                 "{flag}: {} must be finite, got {x}",
                 short(n)
             )));
         }
         if out.iter().any(|(m, _)| m == n) {
-            return Err(UserError(format!("{flag}: {} is given twice", short(n))));
+            return Err(UserError::new(format!(
+                "{flag}: {} is given twice",
+                short(n)
+            )));
         }
         out.push((n.to_string(), x));
     }
@@ -227,7 +230,7 @@ fn run_check() -> Result<(), UserError> {
         outln!("  {name:<28} largest relative difference {worst:.2e}");
     }
     if worst_all > 1e-12 {
-        return Err(UserError(format!(
+        return Err(UserError::new(format!(
             "check failed: difference {worst_all:e} exceeds 1e-12"
         )));
     }
@@ -246,27 +249,30 @@ pub fn run(a: LagrangeArgs) -> Result<(), UserError> {
         .filter(|c| !c.is_empty())
         .collect();
     if coords.is_empty() || coords.len() > MAX_COORDINATES {
-        return Err(UserError(format!(
+        return Err(UserError::new(format!(
             "--coords must name 1 to {MAX_COORDINATES} coordinates, got {}",
             coords.len()
         )));
     }
     for (i, c) in coords.iter().enumerate() {
         if !is_name(c) || c == "t" || c.ends_with("_dot") {
-            return Err(UserError(format!(
+            return Err(UserError::new(format!(
                 "--coords: '{}' is not a valid coordinate name",
                 short(c)
             )));
         }
         if coords[..i].contains(c) {
-            return Err(UserError(format!("--coords: {} is given twice", short(c))));
+            return Err(UserError::new(format!(
+                "--coords: {} is given twice",
+                short(c)
+            )));
         }
     }
     let params = pairs("--param", a.param.as_deref().unwrap_or(""))?;
     let reserved = ExprSystem::names(&coords, &[]);
     for (p, _) in &params {
         if reserved.contains(p) {
-            return Err(UserError(format!(
+            return Err(UserError::new(format!(
                 "--param: {} is already a coordinate, velocity or t",
                 short(p)
             )));
@@ -299,7 +305,7 @@ pub fn run(a: LagrangeArgs) -> Result<(), UserError> {
             if allowed.len() > 8 {
                 shown.push(format!("and {} more", allowed.len() - 8));
             }
-            return Err(UserError(format!(
+            return Err(UserError::new(format!(
                 "--initial: {} is neither a coordinate nor a velocity (allowed: {})",
                 short(&name),
                 shown.join(", ")
@@ -349,7 +355,7 @@ pub fn run(a: LagrangeArgs) -> Result<(), UserError> {
             .map_err(|e| named(e, TOLERANCE_FLAG))?,
     };
     let tr = simulate(&sys, &q0, &qd0, settings, event).map_err(|e| match e {
-        e @ LagrangeError::TooManySamples { .. } => UserError(e.to_string().replacen(
+        e @ LagrangeError::TooManySamples { .. } => UserError::new(e.to_string().replacen(
             "t_end / sample_dt",
             &format!("--t-end {t_end:?} / --step {step:?}"),
             1,

@@ -83,14 +83,14 @@ impl ModelFlags {
         }
         if let Some(name) = &self.ball {
             let mut ball = Ball::preset(name).ok_or_else(|| {
-                UserError(format!("--ball must be one of beanbag, stage, got {name}"))
+                UserError::new(format!("--ball must be one of beanbag, stage, got {name}"))
             })?;
             if let Some(cd) = &self.drag_coefficient {
                 ball = ball.with_drag(if cd == "morrison" {
                     DragCoefficient::Morrison2013
                 } else {
                     DragCoefficient::Constant(cd.parse().map_err(|_| {
-                        UserError(format!(
+                        UserError::new(format!(
                             "--drag-coefficient must be a number >= 0 or \"morrison\", got {cd}"
                         ))
                     })?)

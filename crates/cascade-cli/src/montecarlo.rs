@@ -237,8 +237,8 @@ fn build(a: &MonteCarloArgs) -> Result<MonteCarlo, UserError> {
     let distribution = match (a.distribution, a.nu) {
         (DistributionFlag::Gaussian, None) => Distribution::Gaussian,
         (DistributionFlag::Gaussian, Some(_)) => {
-            return Err(UserError(
-                "--nu is the degrees of freedom of --distribution student-t; it has no meaning for gaussian errors".into(),
+            return Err(UserError::new(
+                "--nu is the degrees of freedom of --distribution student-t; it has no meaning for gaussian errors",
             ))
         }
         (DistributionFlag::StudentT, nu) => Distribution::StudentT {
@@ -296,15 +296,15 @@ fn noise_error(e: NoiseError, values: usize) -> UserError {
             } else {
                 String::new()
             };
-            UserError(format!(
+            UserError::new(format!(
                 "--trials {trials} × --throws {throws}{sweep} is {} throws in all, more than the limit of {limit}: lower them, or pass --no-work-limit to run it anyway",
                 trials as u128 * throws as u128 * points as u128
             ))
         }
         NoiseError::ShardSpec { spec } => {
-            UserError(format!("--shard must be I/N with 0 <= I < N, got {spec:?}"))
+            UserError::new(format!("--shard must be I/N with 0 <= I < N, got {spec:?}"))
         }
-        NoiseError::NoSuchShard { index, count } => UserError(format!(
+        NoiseError::NoSuchShard { index, count } => UserError::new(format!(
             "--shard must be I/N with 0 <= I < N, got {index}/{count}"
         )),
         e => flags::named(e, VALUES),
@@ -370,14 +370,14 @@ fn write_plot(path: &Path, fig: &Figure) -> Result<(), UserError> {
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("png"))
     {
-        cascade_plot::svg_to_png(&svg).map_err(|e| UserError(format!("--plot: {e}")))?
+        cascade_plot::svg_to_png(&svg).map_err(|e| UserError::new(format!("--plot: {e}")))?
     } else {
         svg.into_bytes()
     };
     let mut f = AtomicFile::create(path)?;
     f.writer()
         .write_all(&bytes)
-        .map_err(|e| UserError(format!("cannot write {}: {e}", path.display())))?;
+        .map_err(|e| UserError::io(format!("cannot write {}: {e}", path.display())))?;
     f.commit()
 }
 
@@ -387,7 +387,7 @@ fn emit_text(text: &str, output: Option<&Path>) -> Result<(), UserError> {
             let mut f = AtomicFile::create(p)?;
             f.writer()
                 .write_all(text.as_bytes())
-                .map_err(|e| UserError(format!("cannot write {}: {e}", p.display())))?;
+                .map_err(|e| UserError::io(format!("cannot write {}: {e}", p.display())))?;
             f.commit()
         }
         _ => {
@@ -562,8 +562,8 @@ pub fn merge(a: MergeArgs) -> Result<(), UserError> {
     let mut shards = Vec::new();
     for p in &a.shards {
         let name = p.display().to_string();
-        let file =
-            std::fs::File::open(p).map_err(|e| UserError(format!("cannot read {name}: {e}")))?;
+        let file = std::fs::File::open(p)
+            .map_err(|e| UserError::io(format!("cannot read {name}: {e}")))?;
         // a file known to be too long is refused unread; at most the library's limit is
         // read of any other (a pipe, a device)
         if file
@@ -579,8 +579,17 @@ pub fn merge(a: MergeArgs) -> Result<(), UserError> {
         let shard = Shard::from_reader(file, &name)?;
         shards.push((name, shard));
     }
-    let run = noise::merge_named(&shards)?;
-    print_run(&run, a.json, a.plot.as_deref())
+    merge_shards(&shards, a.json, a.plot.as_deref())
+}
+
+/// Merges named shards and prints the whole run (text or JSON), plotting it if asked.
+pub fn merge_shards(
+    shards: &[(String, Shard)],
+    as_json: bool,
+    plot: Option<&Path>,
+) -> Result<(), UserError> {
+    let run = noise::merge_named(shards)?;
+    print_run(&run, as_json, plot)
 }
 
 fn print_sweep(s: &Sweep, as_json: bool, plot: Option<&Path>) -> Result<(), UserError> {

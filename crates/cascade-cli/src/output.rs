@@ -14,11 +14,68 @@
 //!   path, never the temporary one.
 
 use crate::UserError;
+use std::cell::RefCell;
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard, Once};
+
+thread_local! {
+    /// Where stdout goes while [`capture`] runs on this thread.
+    static CAPTURED: RefCell<Option<Vec<u8>>> = const { RefCell::new(None) };
+}
+
+/// Set when the commands run inside another program (the Python package): no signal
+/// handler is installed, since the host owns SIGINT and SIGTERM.
+static EMBEDDED: AtomicBool = AtomicBool::new(false);
+
+/// Runs `f` with everything it prints to stdout (lines, and "-" outputs) collected
+/// instead, and returns that too; no signal handler is installed for the files it writes.
+pub fn capture<T>(f: impl FnOnce() -> T) -> (T, Vec<u8>) {
+    EMBEDDED.store(true, Ordering::Relaxed);
+    let before = CAPTURED.with(|c| c.replace(Some(Vec::new())));
+    let value = f();
+    let out = CAPTURED.with(|c| c.replace(before)).unwrap_or_default();
+    (value, out)
+}
+
+/// Appends `bytes` to the capture, if one runs on this thread; false if none does.
+fn to_capture(bytes: &[u8]) -> bool {
+    CAPTURED.with(|c| match c.borrow_mut().as_mut() {
+        Some(buf) => {
+            buf.extend_from_slice(bytes);
+            true
+        }
+        None => false,
+    })
+}
+
+/// Standard output, or the capture while [`capture`] runs.
+pub fn stdout_writer() -> Box<dyn Write + Send> {
+    if CAPTURED.with(|c| c.borrow().is_some()) {
+        Box::new(CaptureWriter)
+    } else {
+        Box::new(BufWriter::with_capacity(1 << 20, std::io::stdout()))
+    }
+}
+
+/// A writer into this thread's capture.
+struct CaptureWriter;
+
+impl Write for CaptureWriter {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if to_capture(buf) {
+            Ok(buf.len())
+        } else {
+            std::io::stdout().write(buf)
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
 
 /// The temporary files not yet renamed into place or removed.
 static TEMPS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
@@ -49,6 +106,9 @@ pub fn exit(code: i32) -> ! {
 
 /// On SIGINT and SIGTERM: remove the temporary files, exit with 128 + the signal.
 fn install_signal_handler() {
+    if EMBEDDED.load(Ordering::Relaxed) {
+        return;
+    }
     HANDLER.call_once(|| {
         use signal_hook::consts::{SIGINT, SIGTERM};
         // Best effort: without the handler a signal ends the program as it always did.
@@ -70,7 +130,7 @@ fn follow_links(path: &Path) -> Result<PathBuf, UserError> {
         match std::fs::symlink_metadata(&p) {
             Ok(m) if m.file_type().is_symlink() => {
                 let t = std::fs::read_link(&p)
-                    .map_err(|e| UserError(format!("cannot follow {}: {e}", path.display())))?;
+                    .map_err(|e| UserError::io(format!("cannot follow {}: {e}", path.display())))?;
                 p = match p.parent() {
                     Some(d) if t.is_relative() => d.join(t),
                     _ => t,
@@ -79,7 +139,7 @@ fn follow_links(path: &Path) -> Result<PathBuf, UserError> {
             _ => return Ok(p),
         }
     }
-    Err(UserError(format!(
+    Err(UserError::io(format!(
         "cannot follow {}: too many levels of symbolic links",
         path.display()
     )))
@@ -102,7 +162,7 @@ impl AtomicFile {
     /// target if it is a symlink), or directly if it is a device or FIFO.
     pub fn create(path: &Path) -> Result<Self, UserError> {
         let shown = path.display();
-        let cannot = |e: std::io::Error| UserError(format!("cannot create {shown}: {e}"));
+        let cannot = |e: std::io::Error| UserError::io(format!("cannot create {shown}: {e}"));
         let target = follow_links(path)?;
         let existing = match std::fs::metadata(&target) {
             Ok(m) => Some(m),
@@ -111,7 +171,7 @@ impl AtomicFile {
         };
         if let Some(m) = &existing {
             if m.is_dir() {
-                return Err(UserError(format!(
+                return Err(UserError::io(format!(
                     "cannot write {shown}: it is a directory"
                 )));
             }
@@ -131,7 +191,7 @@ impl AtomicFile {
         }
         let name = target
             .file_name()
-            .ok_or_else(|| UserError(format!("output path {shown} names no file")))?;
+            .ok_or_else(|| UserError::io(format!("output path {shown} names no file")))?;
         let dir = match target.parent() {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
@@ -177,19 +237,19 @@ impl AtomicFile {
         let w = self.writer.take().expect("writer present until commit");
         let file = w
             .into_inner()
-            .map_err(|e| UserError(format!("cannot write {shown}: {}", e.error())))?;
+            .map_err(|e| UserError::io(format!("cannot write {shown}: {}", e.error())))?;
         let Some(tmp) = &self.tmp else {
             self.committed = true;
             return Ok(());
         };
         file.sync_all()
-            .map_err(|e| UserError(format!("cannot write {shown}: {e}")))?;
+            .map_err(|e| UserError::io(format!("cannot write {shown}: {e}")))?;
         drop(file);
         // under the lock: a signal either removes the temporary file before the rename
         // or finds it renamed (the destination then is whole)
         let mut t = temps();
         std::fs::rename(tmp, &self.target)
-            .map_err(|e| UserError(format!("cannot write {shown}: {e}")))?;
+            .map_err(|e| UserError::io(format!("cannot write {shown}: {e}")))?;
         t.retain(|p| p != tmp);
         self.committed = true;
         Ok(())
@@ -212,8 +272,8 @@ impl Drop for AtomicFile {
 
 /// Where output goes: stdout ("-") or a file written atomically.
 pub enum Sink {
-    /// Standard output.
-    Stdout(BufWriter<std::io::Stdout>),
+    /// Standard output (or the capture, see [`capture`]).
+    Stdout(Box<dyn Write + Send>),
     /// A file.
     File(AtomicFile),
 }
@@ -222,10 +282,7 @@ impl Sink {
     /// Opens "-" as stdout, anything else as an atomic file.
     pub fn open(path: &Path) -> Result<Self, UserError> {
         if path.as_os_str() == "-" {
-            Ok(Sink::Stdout(BufWriter::with_capacity(
-                1 << 20,
-                std::io::stdout(),
-            )))
+            Ok(Sink::Stdout(stdout_writer()))
         } else {
             Ok(Sink::File(AtomicFile::create(path)?))
         }
@@ -244,7 +301,7 @@ impl Sink {
         match self {
             Sink::Stdout(mut w) => w
                 .flush()
-                .map_err(|e| UserError(format!("cannot write to stdout: {e}"))),
+                .map_err(|e| UserError::io(format!("cannot write to stdout: {e}"))),
             Sink::File(f) => f.commit(),
         }
     }
@@ -266,11 +323,14 @@ pub fn sig(x: f64, digits: usize) -> String {
 /// Writes one line to stdout. When the reader has gone (a closed pipe, as with `| head`),
 /// the program ends quietly with exit code 0, as Unix tools do, instead of panicking.
 pub fn emit(line: std::fmt::Arguments<'_>) -> Result<(), UserError> {
+    if to_capture(format!("{line}\n").as_bytes()) {
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     match out.write_fmt(line).and_then(|_| out.write_all(b"\n")) {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => exit(0),
-        Err(e) => Err(UserError(format!("cannot write to stdout: {e}"))),
+        Err(e) => Err(UserError::io(format!("cannot write to stdout: {e}"))),
     }
 }
 
@@ -288,6 +348,6 @@ pub fn check_write(r: std::io::Result<()>) -> Result<(), UserError> {
     match r {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => exit(0),
-        Err(e) => Err(UserError(format!("cannot write the output: {e}"))),
+        Err(e) => Err(UserError::io(format!("cannot write the output: {e}"))),
     }
 }

@@ -44,7 +44,7 @@ impl RhythmFlags {
         Ok(match (self.period, self.beat) {
             (Some(p), _) => Rhythm::from_period(n, p, self.dwell)?,
             (None, Some(b)) => Rhythm::from_beat(n, b, self.dwell)?,
-            (None, None) => return Err(UserError("give --period or --beat".into())),
+            (None, None) => return Err(UserError::new("give --period or --beat")),
         })
     }
 }

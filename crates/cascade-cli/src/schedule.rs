@@ -75,17 +75,16 @@ pub fn run(a: ScheduleArgs) -> Result<(), UserError> {
     let flags = format!("--cycles {:?}{period} / --step {:?}", a.cycles, a.step);
     let schedule = cascade.schedule(a.cycles, a.step).map_err(|e| match e {
         e @ RhythmError::TooManySamples { .. } => {
-            UserError(e.to_string().replacen("cycles / step", &flags, 1))
+            UserError::new(e.to_string().replacen("cycles / step", &flags, 1))
         }
-        RhythmError::TooManyRows { samples, in_flight } => UserError(format!(
+        RhythmError::TooManyRows { samples, in_flight } => UserError::new(format!(
             "{flags} asks for {samples} samples of up to {in_flight} balls in flight (--balls {}): {:.3e} rows; at most 10 000 000 are allowed (samples × balls in flight)",
             a.rhythm.balls,
             samples * in_flight
         )),
         e => e.into(),
     })?;
-    let out = std::io::stdout();
-    let mut w = std::io::BufWriter::new(out.lock());
+    let mut w = crate::output::stdout_writer();
     check_write(match a.format {
         Format::Csv => schedule.write_csv(&mut w),
         Format::Json => write_json(&mut w, &schedule, a.launch.speed, a.launch.angle),

@@ -8,7 +8,7 @@ use crate::output::{check_write, sig, AtomicFile};
 use crate::UserError;
 use cascade::param::Param;
 use cascade::pattern::juggle::{Dwell, Hands, Juggle, JuggleError, Timing};
-use cascade::pattern::report;
+use cascade::pattern::report::{self, PatternReport};
 use cascade::pattern::siteswap::{analyze, Analysis, PatternError, ValidSiteswap};
 use clap::Args;
 use std::path::PathBuf;
@@ -155,6 +155,22 @@ pub struct PatternArgs {
 }
 
 pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
+    let report = pattern_report(&a)?;
+    if let Some(path) = &a.trajectory {
+        let mut f = AtomicFile::create(path)?;
+        check_write(report.write_trajectory_csv(f.writer()))?;
+        f.commit()?;
+    }
+
+    if a.json {
+        outln!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
+    print_pattern(&report)
+}
+
+/// The report the flags ask for (the one library call of `cascade pattern`).
+pub fn pattern_report(a: &PatternArgs) -> Result<PatternReport, UserError> {
     let siteswap = ValidSiteswap::parse(&a.pattern)?;
     let (timing, hands) = a.juggle.timing_and_hands()?;
     let model = a.model.model()?;
@@ -169,21 +185,15 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
     }
     let report = report.run().map_err(|e| match e {
         JuggleError::TooManySamples { .. } => {
-            UserError("--periods / --sample-step asks for more than 10 000 000 ball positions (sample times × balls)".into())
+            UserError::new("--periods / --sample-step asks for more than 10 000 000 ball positions (sample times × balls)")
         }
         e => named(e, &[(Param::SampleStep, "--sample-step")]),
     })?;
+    Ok(report)
+}
 
-    if let Some(path) = &a.trajectory {
-        let mut f = AtomicFile::create(path)?;
-        check_write(report.write_trajectory_csv(f.writer()))?;
-        f.commit()?;
-    }
-
-    if a.json {
-        outln!("{}", serde_json::to_string_pretty(&report)?);
-        return Ok(());
-    }
+/// The text of `cascade pattern`.
+fn print_pattern(report: &PatternReport) -> Result<(), UserError> {
     print_analysis(&report.analysis)?;
     let (t, sh) = (&report.timing, &report.shannon);
     outln!(
@@ -291,7 +301,7 @@ pub fn juggle_error(e: JuggleError, timing: &Timing) -> UserError {
             value,
             hand,
             source,
-        } => UserError(format!(
+        } => UserError::new(format!(
             "throw {value} from hand {hand}: {source}; it flies {value} × --beat {} s - dwell {} s \
              between the points of --hand-separation, --catch-offset, --catch-height, --depth-offset",
             timing.beat_s(),
@@ -378,7 +388,7 @@ impl JuggleFlags {
             [z] => [-Param::DepthOffset.check(z)?, z],
             [z0, z1] => [z0, z1],
             _ => {
-                return Err(UserError(format!(
+                return Err(UserError::new(format!(
                     "--depth-offset takes one value Z (hands at -Z and +Z) or two, Z0,Z1; got {}",
                     self.depth_offset.len()
                 )))

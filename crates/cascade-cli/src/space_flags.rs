@@ -87,7 +87,7 @@ impl WindFlag {
             return Ok(Space::new(model));
         };
         if !model.feels_air() {
-            return Err(UserError(format!(
+            return Err(UserError::new(format!(
                 "--wind needs a drag model (--linear-drag, --quadratic-drag or --ball): the {} \
                  model has no air for a wind to act on",
                 model.name()

@@ -6,11 +6,12 @@ use crate::outln;
 use crate::output::sig;
 use crate::space_flags::{ThrowPlace, WindFlag};
 use crate::UserError;
-use cascade::flight::space::ThrowSpec;
-use cascade::flight::{FlightModel, Launch};
+use cascade::flight::space::{Space, SpaceThrowReport, ThrowSpec};
+use cascade::flight::{FlightModel, Launch, Model, ModelSummary};
 use cascade::param::Param;
 use clap::Args;
-use serde_json::{json, Map, Value};
+use serde::Serialize;
+use serde_json::json;
 
 /// Fly one throw from its launch speed, elevation and azimuth.
 ///
@@ -78,6 +79,40 @@ fn triple(v: [f64; 3], digits: usize) -> String {
     )
 }
 
+/// The `--json` document of one throw: the model's summary (with the ball's preset name
+/// as given), then the library's report, in one flat object.
+#[derive(Debug, Serialize)]
+pub struct ThrowDocument<'a> {
+    /// The model's parameters.
+    #[serde(flatten)]
+    pub model: ModelSummary,
+    /// The ball's preset name, for a ball model.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ball: Option<&'a str>,
+    /// The flight.
+    #[serde(flatten)]
+    pub throw: SpaceThrowReport,
+}
+
+/// The document of one throw (the one library call of `cascade throw`).
+pub fn document<'a>(
+    flags: &'a ModelFlags,
+    space: &Space<Model>,
+    spec: &ThrowSpec,
+) -> Result<ThrowDocument<'a>, UserError> {
+    let throw = space
+        .throw(spec)
+        .map_err(|e| named(e, &[(Param::Elevation, "--angle")]))?;
+    Ok(ThrowDocument {
+        model: space.model().summary(throw.speed_m_s),
+        ball: match space.model() {
+            Model::Ball(_) => flags.ball.as_deref(),
+            _ => None,
+        },
+        throw,
+    })
+}
+
 pub fn run(a: ThrowArgs) -> Result<(), UserError> {
     let model = a.model.model()?;
     let space = a.wind.space(model)?;
@@ -88,16 +123,12 @@ pub fn run(a: ThrowArgs) -> Result<(), UserError> {
         from_m: a.place.from,
         catch_height_m: a.place.catch_height,
     };
-    let r = space
-        .throw(&spec)
-        .map_err(|e| named(e, &[(Param::Elevation, "--angle")]))?;
-    let mut obj = Map::new();
-    a.model.describe(&model, r.speed_m_s, &mut obj);
-    if let Value::Object(m) = json!(r) {
-        obj.extend(m);
-    }
+    let doc = document(&a.model, &space, &spec)?;
+    // a JSON object's keys are in alphabetical order
+    let obj = json!(doc);
+    let r = &doc.throw;
     if a.json {
-        outln!("{}", serde_json::to_string_pretty(&Value::Object(obj))?);
+        outln!("{}", serde_json::to_string_pretty(&obj)?);
         return Ok(());
     }
     let drag = match (&a.model.linear_drag, &a.model.quadratic_drag, &a.model.ball) {

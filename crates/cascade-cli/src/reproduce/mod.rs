@@ -36,7 +36,7 @@ fn write_file(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), UserError> {
     let mut f = AtomicFile::create(&dir.join(name))?;
     f.writer()
         .write_all(bytes)
-        .map_err(|e| UserError(format!("cannot write {name}: {e}")))?;
+        .map_err(|e| UserError::io(format!("cannot write {name}: {e}")))?;
     f.commit()
 }
 
@@ -199,14 +199,14 @@ fn table1(dir: &Path) -> Result<Vec<String>, UserError> {
 pub fn run(a: ReproduceArgs) -> Result<(), UserError> {
     let dir = &a.out;
     std::fs::create_dir_all(dir)
-        .map_err(|e| UserError(format!("cannot create --out {}: {e}", dir.display())))?;
+        .map_err(|e| UserError::io(format!("cannot create --out {}: {e}", dir.display())))?;
     let mut index: Vec<String> = table1(dir)?;
     let figs = figures::all()?;
     let mut md = String::from("# Figures 1-11, regenerated\n\nEach figure is written as SVG and PNG (800 px wide). The paper states no parameters for Figures 9-11; the ones chosen are listed here and printed in each figure.\n");
     for b in &figs {
         let svg = b.figure.to_svg();
         let png = cascade_plot::svg_to_png(&svg)
-            .map_err(|e| UserError(format!("cannot render {}: {e}", b.name)))?;
+            .map_err(|e| UserError::io(format!("cannot render {}: {e}", b.name)))?;
         write_file(dir, &format!("{}.svg", b.name), svg.as_bytes())?;
         write_file(dir, &format!("{}.png", b.name), &png)?;
         md.push_str(&format!(

@@ -33,7 +33,7 @@
 //! assert!(text.contains("a,6,50,0.938013603819156"));
 //! ```
 
-use super::space::{Launch3, Space};
+use super::space::{Flight3, Launch3, Space};
 use super::{Flight, FlightError, FlightModel, Launch};
 use crate::param::Param;
 use csv::ByteRecord;
@@ -70,6 +70,33 @@ pub const SPACE_COLUMNS: [&str; 9] = [
     "landing_vy_m_s",
     "landing_vz_m_s",
 ];
+
+/// The values of a flight in space under [`OUTPUT_COLUMNS`] then [`SPACE_COLUMNS`], in
+/// that order; `None` for the apex of a throw that starts level or downward.
+pub fn space_row(launch: &Launch3, f: &Flight3) -> [Option<f64>; 15] {
+    let (v0, p, v) = (
+        launch.velocity_m_s(),
+        f.landing_position_m,
+        f.landing_velocity_m_s,
+    );
+    [
+        Some(f.flight_time_s),
+        f.apex_time_s,
+        f.apex_height_m,
+        Some(f.range_m()),
+        Some(f.landing_speed_m_s()),
+        Some(f.landing_angle_deg()),
+        Some(v0[0]),
+        Some(v0[1]),
+        Some(v0[2]),
+        Some(p[0]),
+        Some(p[1]),
+        Some(p[2]),
+        Some(v[0]),
+        Some(v[1]),
+        Some(v[2]),
+    ]
+}
 
 /// Where the launch columns are in the header.
 #[derive(Clone, Copy, Debug)]
@@ -313,20 +340,7 @@ fn fly_space_chunk<M: FlightModel>(
         for field in rec.iter() {
             out.push_field(field);
         }
-        let v0 = launch.velocity_m_s();
-        let values = [
-            Some(f.flight_time_s),
-            f.apex_time_s,
-            f.apex_height_m,
-            Some(f.range_m()),
-            Some(f.landing_speed_m_s()),
-            Some(f.landing_angle_deg()),
-        ]
-        .into_iter()
-        .chain(v0.map(Some))
-        .chain(f.landing_position_m.map(Some))
-        .chain(f.landing_velocity_m_s.map(Some));
-        for v in values {
+        for v in space_row(launch, &f) {
             match v {
                 Some(v) => out.push_field(num.format(v).as_bytes()),
                 None => out.push_field(b""),
