@@ -56,6 +56,8 @@ def _values(arg: Mapping[str, Any], name: str, value: Any) -> List[str]:
         if value is not True:
             raise ParameterError(f"{name} must be True or False, got {value!r}", name)
         return [f"--{arg['long']}"]
+    if arg["multiple"] and not arg["positional"] and isinstance(value, numbers.Real):
+        value = [value]  # one value of a list flag
     if kind == "point" or (arg["multiple"] and not arg["positional"]):
         if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
             want = "three numbers x, y, z" if kind == "point" else "a sequence"

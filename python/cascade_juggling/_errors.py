@@ -36,7 +36,8 @@ class ParameterError(CascadeError, ValueError):
     def __init__(self, message: str, parameter: Optional[str] = None) -> None:
         super().__init__(message)
         m = re.match(r"^(?:element \d+: )?(\S+?):? must be (.*), got (.*)$", message, re.S)
-        self.parameter = parameter or (m.group(1) if m else None)
+        named = re.match(r"^(?:element \d+: )?([a-z][a-z0-9_]*)(?::| must | needs | is )", message)
+        self.parameter = parameter or (m.group(1) if m else named.group(1) if named else None)
         self.allowed = m.group(2) if m else None
         self.value = m.group(3) if m else None
 

@@ -124,7 +124,8 @@ pub struct PatternArgs {
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub ball_radius: Option<f64>,
 
-    /// Periods to simulate (> 0).
+    /// Hand periods to simulate (> 0): a hand period is the pattern's period in beats, made
+    /// even (doubled when odd) so that each hand is back where it began.
     #[arg(
         long,
         value_name = "N",
