@@ -502,10 +502,7 @@ def flights(
     }
     shape = _shape({k: v.shape for k, v in inputs.items()})
     flat = [_flat(v, shape) for v in inputs.values()]
-    model = _model_argv(
-        {"gravity": gravity, "linear_drag": linear_drag, "quadratic_drag": quadratic_drag, "ball": ball,
-         "drag_coefficient": drag_coefficient, "method": method, "wind": wind}
-    )
+    model = _model_argv(dict(zip(MODEL_KEYWORDS, (gravity, linear_drag, quadratic_drag, ball, drag_coefficient, method, wind))))
     try:
         out = _native.flights(*flat, model, nan)
     except _native.NativeError as e:
@@ -588,10 +585,7 @@ def aim(
     tf = _flat(t, shape + (3,))
     ff = _flat(f, shape + (3,))
     gf = _flat(g, shape)
-    model = _model_argv(
-        {"gravity": gravity, "linear_drag": linear_drag, "quadratic_drag": quadratic_drag, "ball": ball,
-         "drag_coefficient": drag_coefficient, "method": method, "wind": wind}
-    )
+    model = _model_argv(dict(zip(MODEL_KEYWORDS, (gravity, linear_drag, quadratic_drag, ball, drag_coefficient, method, wind))))
     try:
         out = _native.aim(ff, tf, gf if speed is None else None, gf if speed is not None else None, model, arc == "high", nan)
     except _native.NativeError as e:

@@ -15,13 +15,16 @@ use std::sync::Mutex;
 /// `&'static str`, so one key has one address (a key at another address only takes
 /// another entry).
 #[derive(Default)]
-pub struct Keys(Mutex<Vec<(usize, Box<str>, Py<PyString>)>>);
+pub struct Keys(Mutex<Vec<Key>>);
+
+/// A cached key: the address of its text, the text, the Python string.
+type Key = (usize, Box<str>, Py<PyString>);
 
 /// How many keys are kept at most (a document has a few dozen).
 const MAX_KEYS: usize = 1024;
 
 /// The cache while one value is converted (locked once for the whole value).
-struct Cache<'a>(RefCell<&'a mut Vec<(usize, Box<str>, Py<PyString>)>>);
+struct Cache<'a>(RefCell<&'a mut Vec<Key>>);
 
 impl Cache<'_> {
     fn get<'py>(&self, py: Python<'py>, k: &str) -> Bound<'py, PyString> {

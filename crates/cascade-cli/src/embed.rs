@@ -166,7 +166,7 @@ pub fn pattern_positions(args: &[String]) -> Result<Positions, UserError> {
     let sim = report.simulation();
     let samples = sim.samples();
     let balls = report.analysis.balls.unwrap_or(0) as usize;
-    let times = if balls == 0 { 0 } else { samples.len() / balls };
+    let times = samples.len().checked_div(balls).unwrap_or(0);
     let mut p = Positions {
         times_s: Vec::with_capacity(times),
         balls,
