@@ -44,12 +44,17 @@ fn main() {
                     let mut out: Vec<Result<Flight3, FlightError>> =
                         vec![Ok(Flight3::default()); throws.len()];
                     space.flights(&throws, &mut out);
-                    out.iter().map(|f| f.as_ref().map_or(0.0, |f| f.range_m())).sum::<f64>()
+                    out.iter()
+                        .map(|f| f.as_ref().map_or(0.0, |f| f.range_m()))
+                        .sum::<f64>()
                 })
                 .sum();
             std::hint::black_box(sum);
             best = best.min(t.elapsed().as_secs_f64());
         }
-        println!("Space::flights, {name}: {:.2} M flights/s (fastest of 5, {n} throws)", n as f64 / best / 1e6);
+        println!(
+            "Space::flights, {name}: {:.2} M flights/s (fastest of 5, {n} throws)",
+            n as f64 / best / 1e6
+        );
     }
 }
