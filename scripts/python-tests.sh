@@ -16,5 +16,6 @@ python3 -m venv "$venv"
 # the notebook's kernel is this environment's python
 export PATH="$venv/bin:$PATH"
 export CASCADE_BIN="${CASCADE_BIN:-$PWD/target/release/cascade}"
-cd python
-"$venv/bin/python" -m pytest -q tests
+# from the repository's root: run in python/, the source folder (without its compiled
+# module) would shadow the installed package
+"$venv/bin/python" -m pytest -q python/tests

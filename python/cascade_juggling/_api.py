@@ -226,7 +226,7 @@ montecarlo.__doc__ = docstring(
     "for :func:`merge`.",
     exclude={"shard"},
 ).replace(
-    "\nReturns\n",
+    "\n\nReturns\n",
     "\nshard : tuple (i, n), default None\n    Run only slice i of n of the trials and return its shard document.\n"
     "client : dask.distributed.Client, default None\n    Run the trials as shards on the client's workers and merge them: the "
     "result equals the serial run's for the same seed.\n"
@@ -367,24 +367,9 @@ class Siteswap:
 # ---------------------------------------------------------------------------------
 # Arrays
 
-#: The columns of :func:`flights` beyond its inputs (the CLI's flights table in space).
-FLIGHT_COLUMNS = (
-    "flight_time_s",
-    "apex_time_s",
-    "apex_height_m",
-    "range_m",
-    "landing_speed_m_s",
-    "landing_angle_deg",
-    "launch_vx_m_s",
-    "launch_vy_m_s",
-    "launch_vz_m_s",
-    "landing_x_m",
-    "landing_y_m",
-    "landing_z_m",
-    "landing_vx_m_s",
-    "landing_vy_m_s",
-    "landing_vz_m_s",
-)
+#: The columns of :func:`flights` beyond its inputs (the CLI's flights table in space,
+#: from the library's own list).
+FLIGHT_COLUMNS = tuple(_native.FLIGHT_COLUMNS)
 #: The columns of :func:`aim`.
 AIM_COLUMNS = (
     "speed_m_s",

@@ -17,7 +17,7 @@ import os
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 from . import _native
-from ._errors import ParameterError, from_native, keyword
+from ._errors import ParameterError, from_native, keyword, pythonic
 
 #: Every command of the binary and its flags (name, type, default, help, ...).
 COMMANDS: Dict[str, Dict[str, Any]] = {
@@ -149,8 +149,12 @@ def docstring(command: str, summary: str, returns: str, exclude: Iterable[str] =
     """A numpydoc docstring from the command's help: what it does, every parameter with
     its unit and range, what it returns."""
     spec = COMMANDS[command]
-    text = spec["help"].split("\n\nUsage:")[0].strip()
-    lines = [summary, "", text, "", _UNITS_NOTE, "", "Parameters", "----------"]
+    # the command's own words, its flags written as keywords (without a repeat of the summary)
+    text = pythonic(spec["help"].split("\n\nUsage:")[0].strip())
+    lines = [summary, ""]
+    if text and text != pythonic(spec["about"]):
+        lines += [text, ""]
+    lines += [_UNITS_NOTE, "", "Parameters", "----------"]
     skip = ALWAYS | set(exclude)
     for a in spec["args"]:
         if a["id"] in skip:
@@ -158,7 +162,7 @@ def docstring(command: str, summary: str, returns: str, exclude: Iterable[str] =
         t = a["type"] if not a["choices"] else " | ".join(repr(c) for c in a["choices"])
         d = "required" if a["required"] else f"default {_default(a)!r}"
         lines.append(f"{keyword(a['id'])} : {t}, {d}")
-        for h in a["help"].splitlines():
+        for h in pythonic(a["help"]).splitlines():
             lines.append(f"    {h}".rstrip())
     lines += ["", "Returns", "-------", returns, ""]
     return "\n".join(lines)

@@ -11,7 +11,7 @@
 //! its exception classes and the flag names in the messages into keyword names.
 
 use cascade::flight::space::{Launch3, Space, ThrowSpec};
-use cascade::flight::table::space_row;
+use cascade::flight::table::{space_row, OUTPUT_COLUMNS, SPACE_COLUMNS};
 use cascade::flight::{FlightError, Model};
 use cascade::param::Param;
 use cascade_cli::embed;
@@ -102,6 +102,9 @@ fn space_of(name: &str, args: &[String]) -> Result<Space<Model>, UserError> {
 
 /// Rows per parallel task.
 const CHUNK: usize = 2048;
+
+// a flight's row (`space_row`) is 15 numbers, one under each column
+const _: () = assert!(OUTPUT_COLUMNS.len() + SPACE_COLUMNS.len() == 15);
 
 /// A contiguous float64 view of a 1-D array (the Python layer passes contiguous ones).
 fn slice<'a>(a: &'a PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<&'a [f64]> {
@@ -434,5 +437,12 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pattern_positions, m)?)?;
     m.add_function(wrap_pyfunction!(merge, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // the columns of `flights` after its inputs: the flights table's, in space
+    let columns: Vec<&str> = OUTPUT_COLUMNS
+        .iter()
+        .chain(&SPACE_COLUMNS)
+        .copied()
+        .collect();
+    m.add("FLIGHT_COLUMNS", columns)?;
     Ok(())
 }
