@@ -151,7 +151,8 @@ def test_montecarlo_shards_merge_into_the_serial_run():
     shards = [cj.montecarlo(**kw, shard=(i, 4)) for i in range(4)]
     assert cj.merge(shards) == serial
     assert cj.merge([json.dumps(s) for s in reversed(shards)]) == serial
-    assert serial["survival"][0] == 1.0 or len(serial["survival"]) > 0
+    # the survival curve: every trial alive before the first throw, one entry per throw
+    assert serial["survival"][0] == 1.0 and len(serial["survival"]) == 60 + 1
 
 
 def test_reproduce_writes_the_figures(tmp_path):

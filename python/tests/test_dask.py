@@ -34,7 +34,6 @@ def test_a_sweep_on_a_cluster_equals_the_serial_sweep(client):
     kw = dict(balls=3, beat=0.25, speed=6, quadratic_drag=0.01)
     serial = cj.sweep(cj.stability, "angle", values, **kw)
     assert cj.sweep(cj.stability, "angle", values, client=client, **kw) == serial
-    assert [s["angle_deg"] if "angle_deg" in s else None for s in serial] != [None] * 4 or serial
     runs = cj.sweep(cj.montecarlo, "sigma_time", [0.002, 0.008], client=client, **{k: v for k, v in MC.items() if k != "sigma_time"})
     assert runs[1] == cj.montecarlo(**{**MC, "sigma_time": 0.008})
 

@@ -56,7 +56,7 @@ def test_planar_flights_match_the_reference(integrator):
             e = rel(float(f[col]), num(r, ref))
             worst = max(worst, e)
             assert e < tol, f"case {r['case_id']} {r['model']} {col}: {e:.2e} > {tol:.0e}"
-    assert worst > 0 or integrator  # the comparison really ran on non-trivial numbers
+    assert worst > 0  # the comparison ran (exact agreement everywhere would be suspicious)
 
 
 def test_planar_flights_in_one_array_call_equal_the_scalar_throws():
