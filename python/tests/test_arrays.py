@@ -168,3 +168,10 @@ def test_positions_are_the_pattern_samples():
     k = int(np.argmax(p.in_flight.all(axis=1)[1:-1] & p.in_flight[:-2].all(axis=1) & p.in_flight[2:].all(axis=1)))
     acc = (p.xyz_m[k + 2, :, 1] - 2 * p.xyz_m[k + 1, :, 1] + p.xyz_m[k, :, 1]) / 0.01**2
     assert np.allclose(acc, -G, atol=1e-6)
+
+
+def test_one_number_for_a_list_flag():
+    # --depth-offset Z puts hand 0 at z = -Z and hand 1 at +Z: a number is one value
+    p = cj.positions("3", beat=0.25, dwell_ratio=0.4, depth_offset=0.05)
+    assert np.isclose(p.xyz_m[:, :, 2].min(), -0.05) and np.isclose(p.xyz_m[:, :, 2].max(), 0.05)
+    assert cj.pattern("3", beat=0.25, dwell_ratio=0.4, depth_offset=0.05) == cj.pattern("3", beat=0.25, dwell_ratio=0.4, depth_offset=[0.05])
