@@ -19,7 +19,6 @@ STANDARD_GRAVITY_M_S2 = 9.80665
 # The model keywords every flying call takes (the CLI's model and wind flags).
 
 MODEL_KEYWORDS = ("gravity", "linear_drag", "quadratic_drag", "ball", "drag_coefficient", "method", "wind")
-_THROW_FLAGS = {a["id"]: a for a in COMMANDS["throw"]["args"]}
 
 
 def _model_argv(model: Mapping[str, Any]) -> List[str]:
