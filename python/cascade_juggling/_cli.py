@@ -150,7 +150,9 @@ def docstring(command: str, summary: str, returns: str, exclude: Iterable[str] =
     its unit and range, what it returns."""
     spec = COMMANDS[command]
     # the command's own words, its flags written as keywords (without a repeat of the summary)
-    text = pythonic(spec["help"].split("\n\nUsage:")[0].strip())
+    text = spec["help"].split("\n\nUsage:")[0].strip()
+    # the command line's examples stay in `cascade CMD --help`
+    text = pythonic("\n\n".join(p for p in text.split("\n\n") if not p.startswith("Example")))
     lines = [summary, ""]
     if text and text != pythonic(spec["about"]):
         lines += [text, ""]

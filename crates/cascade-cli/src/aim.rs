@@ -30,6 +30,7 @@ use serde_json::{json, Map, Value};
 ///   cascade aim --from 0,1,0 --to 0.75,0.7,0.1 --flight-time 1.6 --linear-drag 0.5 --wind -2,0,1
 ///   cascade aim --from 0,0,0 --to 2,0.5,0 --speed 6
 #[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
 pub struct AimArgs {
     /// Release point X,Y,Z, m, each in [-1e6, 1e6].
     #[arg(long, value_name = "X,Y,Z", value_parser = point, allow_hyphen_values = true)]

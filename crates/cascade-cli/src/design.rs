@@ -18,6 +18,7 @@ use serde_json::json;
 ///
 /// Example: cascade design --balls 3 --period 0.9 --angle 70 --ball beanbag
 #[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
 pub struct DesignArgs {
     #[command(flatten)]
     pub rhythm: RhythmFlags,

@@ -29,6 +29,7 @@ use std::path::PathBuf;
 ///
 /// Example: cascade flights --input throws.csv --output out.csv --ball beanbag
 #[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
 pub struct FlightsArgs {
     /// Input CSV with a header row ("-" for standard input).
     #[arg(long, value_name = "IN.csv")]

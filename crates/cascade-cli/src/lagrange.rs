@@ -31,6 +31,7 @@ pub enum Format {
 ///   --dissipation '0.5*c*(x_dot^2 + y_dot^2)' --param m=0.12,g=9.80665,c=0.01
 ///   --initial x=0,y=0,x_dot=3.86,y_dot=4.6 --until 'y < 0'
 #[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
 pub struct LagrangeArgs {
     /// Generalized coordinates, comma-separated names (1 to 256).
     #[arg(long, value_name = "NAMES", required_unless_present = "check")]

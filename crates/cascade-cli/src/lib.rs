@@ -38,31 +38,44 @@ pub struct Cli {
     command: Command,
 }
 
+/// The commands. Each one's summary is its `about` (the `cascade --help` list); its
+/// Args struct's doc comment, with the examples, is its long help (`cascade CMD --help`),
+/// which a doc comment here would replace.
 #[derive(Subcommand, Debug)]
 pub(crate) enum Command {
-    /// Fly one throw and print its flight time, apex, range and landing.
+    #[command(about = "Fly one throw and print its flight time, apex, range and landing")]
     Throw(throw::ThrowArgs),
-    /// Fly every throw of a CSV file (columns speed_m_s, angle_deg) and write the results.
+    #[command(
+        about = "Fly every throw of a CSV file (columns speed_m_s, angle_deg) and write the results"
+    )]
     Flights(flights::FlightsArgs),
-    /// Aim a throw: the launch from one point to another in a given time (or at a given speed).
+    #[command(
+        about = "Aim a throw: the launch from one point to another in a given time (or at a given speed)"
+    )]
     Aim(aim::AimArgs),
-    /// Positions of every ball of an n-ball cascade over time.
+    #[command(about = "Positions of every ball of an n-ball cascade over time")]
     Schedule(schedule::ScheduleArgs),
-    /// Synchronization, the paper's stability conditions and tolerance bounds.
+    #[command(about = "Synchronization, the paper's stability conditions and tolerance bounds")]
     Stability(stability::StabilityArgs),
-    /// The ideal and drag-corrected launch a rhythm needs.
+    #[command(about = "The ideal and drag-corrected launch a rhythm needs")]
     Design(design::DesignArgs),
-    /// Equations of motion from a Lagrangian and a dissipation function, integrated.
+    #[command(
+        about = "Equations of motion from a Lagrangian and a dissipation function, integrated"
+    )]
     Lagrange(lagrange::LagrangeArgs),
-    /// Siteswap notation: validity, balls, states, orbits (exit 0 valid, 1 invalid, 2 unreadable).
+    #[command(
+        about = "Siteswap notation: validity, balls, states, orbits (exit 0 valid, 1 invalid, 2 unreadable)"
+    )]
     Siteswap(siteswap::SiteswapArgs),
-    /// A siteswap flown with real physics: launches, dwell timing, collisions.
+    #[command(about = "A siteswap flown with real physics: launches, dwell timing, collisions")]
     Pattern(siteswap::PatternArgs),
-    /// Regenerate the paper's Table 1, Figures 1-11 and errata into a folder.
+    #[command(about = "Regenerate the paper's Table 1, Figures 1-11 and errata into a folder")]
     Reproduce(reproduce::ReproduceArgs),
-    /// Monte Carlo survival of a pattern under motor noise, beside the paper's bounds.
+    #[command(
+        about = "Monte Carlo survival of a pattern under motor noise, beside the paper's bounds"
+    )]
     Montecarlo(Box<montecarlo::MonteCarloArgs>),
-    /// Combine the shard files of one montecarlo run into its result.
+    #[command(about = "Combine the shard files of one montecarlo run into its result")]
     Merge(montecarlo::MergeArgs),
 }
 

@@ -54,6 +54,7 @@ pub enum SweepFlag {
 /// Example: cascade montecarlo --pattern 3 --beat 0.25 --dwell-ratio 0.65 --sigma-time 0.01
 /// --sigma-speed 0.03 --sigma-angle 1 --trials 10000 --throws 1000 --seed 1 --json
 #[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
 pub struct MonteCarloArgs {
     /// The pattern (siteswap).
     #[arg(long, value_name = "SITESWAP", allow_hyphen_values = true)]
@@ -211,6 +212,7 @@ pub struct MonteCarloArgs {
 
 /// Combine shards of one `cascade montecarlo` run and print the whole run's result.
 #[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
 pub struct MergeArgs {
     /// The shard files (from --shard I/N).
     #[arg(value_name = "SHARD.json", required = true)]

@@ -28,6 +28,7 @@ pub enum Format {
 ///
 /// Example: cascade schedule --balls 3 --period 0.6 --speed 6 --angle 50 --cycles 2 --step 0.01
 #[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
 pub struct ScheduleArgs {
     #[command(flatten)]
     pub rhythm: RhythmFlags,

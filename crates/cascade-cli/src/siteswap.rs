@@ -24,6 +24,7 @@ use std::path::PathBuf;
 ///
 /// Examples: cascade siteswap 531; cascade siteswap '(4,2x)*' --json
 #[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
 pub struct SiteswapArgs {
     /// The pattern: at most 20000 characters. Its states count the balls landing on each
     /// coming beat as 0-9, a-z (10-35), then {36}, {37}, ...
@@ -111,6 +112,7 @@ pub fn run_siteswap(a: SiteswapArgs) -> Result<u8, UserError> {
 ///
 /// Example: cascade pattern 531 --beat 0.25 --dwell-ratio 0.5 --ball beanbag
 #[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
 pub struct PatternArgs {
     /// The pattern (siteswap): at most 20000 characters. Its states count the balls
     /// landing on each coming beat as 0-9, a-z (10-35), then {36}, {37}, ...

@@ -14,6 +14,7 @@ use clap::Args;
 ///
 /// Example (the paper's Table 1): cascade stability --balls 3 --period 0.6 --speed 6 --angle 50 --gravity 9.8
 #[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
 pub struct StabilityArgs {
     #[command(flatten)]
     pub rhythm: RhythmFlags,

@@ -26,6 +26,7 @@ use serde_json::json;
 ///   cascade throw --speed 3 --angle -10 --from 0,1.2,0 --catch-height -0.4 --azimuth 30
 ///   cascade throw --speed 6 --angle 70 --quadratic-drag 0.01 --wind 2,0,-1
 #[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
 pub struct ThrowArgs {
     /// Launch speed u0, m/s, in [1e-6, 1e5].
     #[arg(long, value_name = "M_S", allow_negative_numbers = true)]

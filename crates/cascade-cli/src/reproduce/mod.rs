@@ -23,6 +23,7 @@ use std::path::{Path, PathBuf};
 ///
 /// Example: cascade reproduce --out out/
 #[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
 pub struct ReproduceArgs {
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
