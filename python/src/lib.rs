@@ -48,12 +48,9 @@ fn raise(e: UserError) -> PyErr {
     NativeError::new_err((kind, e.message))
 }
 
-/// Runs `f` with the GIL released, a panic turned into an "internal" error.
-fn detached<T: Send>(
-    py: Python<'_>,
-    f: impl FnOnce() -> Result<T, UserError> + Send,
-) -> PyResult<T> {
-    let r = py.detach(|| catch_unwind(AssertUnwindSafe(f)));
+/// The Python error of a call's outcome: a user error as its kind, a panic as an
+/// "internal" error with the panic's message.
+fn settle<T>(r: std::thread::Result<Result<T, UserError>>) -> PyResult<T> {
     match r {
         Ok(Ok(v)) => Ok(v),
         Ok(Err(e)) => Err(raise(e)),
@@ -63,12 +60,25 @@ fn detached<T: Send>(
                 .map(|s| s.to_string())
                 .or_else(|| panic.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown".into());
-            Err(NativeError::new_err((
-                "internal",
-                format!("internal error (please report it): {what}"),
-            )))
+            Err(internal(what))
         }
     }
+}
+
+/// An "internal" error: a bug to report.
+fn internal(what: impl std::fmt::Display) -> PyErr {
+    NativeError::new_err((
+        "internal",
+        format!("internal error (please report it): {what}"),
+    ))
+}
+
+/// Runs `f` with the GIL released, a panic turned into an "internal" error.
+fn detached<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce() -> Result<T, UserError> + Send,
+) -> PyResult<T> {
+    settle(py.detach(|| catch_unwind(AssertUnwindSafe(f))))
 }
 
 /// Runs the `cascade` command line `args` (the command first) in-process; returns its
@@ -406,22 +416,10 @@ impl Thrower {
             from_m,
             catch_height_m: catch_height,
         };
-        let doc = catch_unwind(AssertUnwindSafe(|| {
+        let doc = settle(catch_unwind(AssertUnwindSafe(|| {
             cascade_cli::throw::document(&self.flags, &self.space, &spec)
-        }));
-        match doc {
-            Ok(Ok(doc)) => to_py::to_py(py, &self.keys, &doc).map_err(|e| {
-                NativeError::new_err((
-                    "internal",
-                    format!("internal error (please report it): {e}"),
-                ))
-            }),
-            Ok(Err(e)) => Err(raise(e)),
-            Err(_) => Err(NativeError::new_err((
-                "internal",
-                "internal error (please report it): throw panicked",
-            ))),
-        }
+        })))?;
+        to_py::to_py(py, &self.keys, &doc).map_err(internal)
     }
 }
 

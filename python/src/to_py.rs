@@ -294,6 +294,11 @@ seq_impl!(SerializeTupleStruct, serialize_field);
 seq_impl!(SerializeTupleVariant, serialize_field);
 
 impl<'py> Map<'py, '_> {
+    /// The dict (as `{variant: dict}` for an enum variant's fields).
+    fn finish(self) -> R<'py> {
+        wrap(self.ser, self.variant, self.dict.into_any())
+    }
+
     fn field<T: Serialize + ?Sized>(&mut self, key: &str, v: &T) -> Result<(), Error> {
         let k = self.ser.keys.get(self.ser.py, key);
         self.dict.set_item(k, v.serialize(self.ser)?)?;
@@ -326,39 +331,30 @@ impl<'py, 'k> ser::SerializeMap for Map<'py, 'k> {
         Ok(())
     }
     fn end(self) -> R<'py> {
-        Ok(self.dict.into_any())
+        self.finish()
     }
 }
 
-impl<'py, 'k> ser::SerializeStruct for Map<'py, 'k> {
-    type Ok = Bound<'py, PyAny>;
-    type Error = Error;
-    fn serialize_field<T: Serialize + ?Sized>(
-        &mut self,
-        key: &'static str,
-        v: &T,
-    ) -> Result<(), Error> {
-        self.field(key, v)
-    }
-    fn end(self) -> R<'py> {
-        Ok(self.dict.into_any())
-    }
+macro_rules! struct_impl {
+    ($trait:ident) => {
+        impl<'py, 'k> ser::$trait for Map<'py, 'k> {
+            type Ok = Bound<'py, PyAny>;
+            type Error = Error;
+            fn serialize_field<T: Serialize + ?Sized>(
+                &mut self,
+                key: &'static str,
+                v: &T,
+            ) -> Result<(), Error> {
+                self.field(key, v)
+            }
+            fn end(self) -> R<'py> {
+                self.finish()
+            }
+        }
+    };
 }
-
-impl<'py, 'k> ser::SerializeStructVariant for Map<'py, 'k> {
-    type Ok = Bound<'py, PyAny>;
-    type Error = Error;
-    fn serialize_field<T: Serialize + ?Sized>(
-        &mut self,
-        key: &'static str,
-        v: &T,
-    ) -> Result<(), Error> {
-        self.field(key, v)
-    }
-    fn end(self) -> R<'py> {
-        wrap(self.ser, self.variant, self.dict.into_any())
-    }
-}
+struct_impl!(SerializeStruct);
+struct_impl!(SerializeStructVariant);
 
 /// `{variant: content}` for an enum variant's content, else the content.
 fn wrap<'py>(
