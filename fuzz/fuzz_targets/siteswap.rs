@@ -3,55 +3,47 @@
 //!
 //! Properties: no panic; a parse error's position lies in the text or one past its end;
 //! no message is longer than a few hundred characters however long the text; valid iff
-//! every slot of one period (beat, and hand for synchronous patterns) catches as many
-//! balls as it throws, with no odd synchronous throw (the permutation test, generalised
-//! to multiplex and sync: counted here independently of the library); balls = the
-//! average throw; one state per throwing beat, each holding every ball; prime iff no
-//! state repeats; the ground state is reported when one state is the ground; the orbits
-//! share out the balls and the throws; the minimal period divides the period and
-//! repeats the beats. Time: the text is capped (libFuzzer's -max_len, and here at the
+//! every slot (juggler, hand, beat) catches as many balls as it throws, with no odd
+//! throw in a pattern of pairs only (the permutation test, generalised to multiplex,
+//! sync, mixed and passing: landings counted here from the notation's rules); balls =
+//! the average throw; one state per throwing beat, each holding every ball; prime iff
+//! no state repeats; the ground state is reported when one state is the ground; the
+//! orbits share out the balls; the minimal period divides the period. Time: the text is capped (libFuzzer's -max_len, and here at the
 //! library's own limit plus a little, to reach the length check too).
-use cascade::pattern::siteswap::{Beat, Siteswap, ValidSiteswap, MAX_PATTERN_CHARS};
+use cascade::pattern::siteswap::{Pass, Siteswap, ValidSiteswap, MAX_PATTERN_CHARS};
 use libfuzzer_sys::fuzz_target;
 
 #[path = "../../crates/cascade/tests/common/siteswap_props.rs"]
 mod siteswap_props;
 use siteswap_props::state_counts;
 
-/// Slots of one period and their throws (value, crosses): async one per beat, sync two
-/// per pair (left, right).
-fn slots(ss: &Siteswap) -> Vec<Vec<(u32, bool)>> {
-    let mut out = Vec::new();
-    for b in ss.beats() {
-        match b {
-            Beat::Async(ts) => out.push(ts.iter().map(|t| (t.value, t.cross)).collect()),
-            Beat::Sync(l, r) => {
-                out.push(l.iter().map(|t| (t.value, t.cross)).collect());
-                out.push(r.iter().map(|t| (t.value, t.cross)).collect());
-            }
-        }
-    }
-    out
-}
-
-fn counted_valid(ss: &Siteswap, slots: &[Vec<(u32, bool)>]) -> bool {
-    let sync = ss.is_synchronous();
-    if sync && slots.iter().flatten().any(|t| t.0 % 2 == 1) {
+/// Valid iff every (juggler, hand, beat) slot of the hand period catches as many balls
+/// as it throws, the landing worked out here from the notation's rules (even values
+/// stay in the hand, odd ones cross, `x` the other way; `p` to the next juggler, `pN`
+/// to juggler N), and no odd throw in a pattern of pairs only.
+fn counted_valid(ss: &Siteswap) -> bool {
+    if ss.is_synchronous() && ss.events().iter().flat_map(|e| &e.throws).any(|t| t.value % 2 == 1) {
         return false;
     }
-    let n = slots.len();
-    let mut arriving = vec![0usize; n];
-    for (i, ts) in slots.iter().enumerate() {
-        for &(v, x) in ts.iter().filter(|t| t.0 > 0) {
-            let to = if sync {
-                2 * ((i / 2 + v as usize / 2) % (n / 2)) + ((i % 2) ^ x as usize)
-            } else {
-                (i + v as usize) % n
+    let (cycle, jugglers) = (ss.hand_period(), ss.jugglers() as u64);
+    if ss.events().iter().filter(|e| e.beat < ss.period()).flat_map(|e| &e.throws).map(|t| t.value as u64).sum::<u64>() % ss.period() != 0 {
+        return false;
+    }
+    let slot = |j: u64, h: u64, beat: u64| (((beat % cycle) * jugglers + j) * 2 + h) as usize;
+    let mut balance = vec![0i64; (cycle * jugglers * 2) as usize];
+    for e in ss.events() {
+        for t in e.throws.iter().filter(|t| t.value > 0) {
+            balance[slot(e.juggler as u64, e.hand as u64, e.beat)] += 1;
+            let hand = e.hand as u64 ^ (t.value as u64 % 2) ^ t.cross as u64;
+            let juggler = match t.pass {
+                None => e.juggler as u64,
+                Some(Pass::Next) => (e.juggler as u64 + 1) % jugglers,
+                Some(Pass::To(n)) => n as u64 - 1,
             };
-            arriving[to] += 1;
+            balance[slot(juggler, hand, e.beat + t.value as u64)] -= 1;
         }
     }
-    (0..n).all(|i| arriving[i] == slots[i].iter().filter(|t| t.0 > 0).count())
+    balance.iter().all(|&b| b == 0)
 }
 
 fuzz_target!(|data: &[u8]| {
@@ -72,23 +64,11 @@ fuzz_target!(|data: &[u8]| {
             return;
         }
     };
-    let slots = slots(&ss);
     let a = ss.analyze();
-    let n = slots.len() as u64;
+    let n = ss.period();
     assert_eq!(a.period, n);
     assert!(a.minimal_period >= 1 && n % a.minimal_period == 0);
-    let per = if ss.is_synchronous() { 2 } else { 1 };
-    let m = a.minimal_period as usize;
-    assert!(
-        (0..slots.len()).all(|i| slots[i] == slots[i % m]),
-        "{text}: minimal period {m}"
-    );
-    assert_eq!(
-        a.valid,
-        counted_valid(&ss, &slots),
-        "{text}: {:?}",
-        a.reason
-    );
+    assert_eq!(a.valid, counted_valid(&ss), "{text}: {:?}", a.reason);
     assert_eq!(a.valid, a.reason.is_none());
     match ValidSiteswap::parse(&text) {
         Ok(v) => {
@@ -106,9 +86,12 @@ fuzz_target!(|data: &[u8]| {
         return;
     }
     let balls = a.balls.expect("a valid pattern has balls");
-    let sum: u64 = slots.iter().flatten().map(|t| t.0 as u64).sum();
+    let first = ss.events().iter().filter(|e| e.beat < n);
+    let sum: u64 = first.clone().flat_map(|e| &e.throws).map(|t| t.value as u64).sum();
     assert_eq!(balls as u64 * n, sum, "{text}");
-    assert_eq!(a.states.len() as u64, n / per as u64);
+    let mut beats: Vec<u64> = first.map(|e| e.beat).collect();
+    beats.dedup();
+    assert_eq!(a.states.len(), beats.len());
     for s in &a.states {
         assert_eq!(
             state_counts(s).iter().sum::<u32>(),
@@ -134,9 +117,5 @@ fuzz_target!(|data: &[u8]| {
         a.orbits.iter().map(|o| o.balls as u64).sum::<u64>(),
         balls as u64
     );
-    let throws = slots.iter().flatten().filter(|t| t.0 > 0).count();
-    assert_eq!(
-        a.orbits.iter().map(|o| o.throws.len()).sum::<usize>(),
-        throws
-    );
+    assert!(a.orbits.iter().all(|o| !o.throws.is_empty() && o.throws.len() == o.beats.len()));
 });

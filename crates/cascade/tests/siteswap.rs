@@ -108,10 +108,7 @@ fn why(p: &str) -> InvalidSiteswap {
 }
 
 fn t(value: u32) -> Throw {
-    Throw {
-        value,
-        cross: false,
-    }
+    Throw::new(value)
 }
 
 /// Callers can tell every reason apart by matching, and each carries the numbers that
@@ -135,6 +132,7 @@ fn invalid_patterns_are_typed() {
         InvalidSiteswap::Collision {
             beat: 1,
             hand: None,
+            juggler: None,
             throws: vec![
                 ThrowAt {
                     throw: t(4),
@@ -155,21 +153,19 @@ fn invalid_patterns_are_typed() {
     // "321": 0+3, 1+2 and 2+1 all land at beat 3 = beat 0
     assert!(matches!(
         why("321"),
-        InvalidSiteswap::Collision { beat: 0, hand: None, ref throws, thrown: 1 } if throws.len() == 3
+        InvalidSiteswap::Collision { beat: 0, hand: None, juggler: None, ref throws, thrown: 1 } if throws.len() == 3
     ));
-    // "(2x,2)": the left 2x crosses to the right hand at beat 2 (= beat 0 of the next
-    // pair), where the right 2 lands too; the right hand throws one ball there
+    // "(2x,2)": the left 2x crosses to the right hand (hand 0) at beat 2 (= beat 0 of
+    // the next pair), where the right 2 lands too; the right hand throws one ball there
     assert_eq!(
         why("(2x,2)"),
         InvalidSiteswap::Collision {
             beat: 0,
-            hand: Some(1),
+            hand: Some(0),
+            juggler: None,
             throws: vec![
                 ThrowAt {
-                    throw: Throw {
-                        value: 2,
-                        cross: true
-                    },
+                    throw: t(2).crossed(),
                     beat: 0
                 },
                 ThrowAt {
@@ -180,12 +176,12 @@ fn invalid_patterns_are_typed() {
             thrown: 1,
         }
     );
-    // "(3,3)": an odd value in the first pair, left hand first
+    // "(3,3)": an odd value in the first pair, left hand (hand 1) first
     assert_eq!(
         why("(3,3)"),
         InvalidSiteswap::OddSynchronousThrow {
             pair: 0,
-            hand: 0,
+            hand: 1,
             throw: t(3)
         }
     );
@@ -194,11 +190,8 @@ fn invalid_patterns_are_typed() {
         why("(4,3x)"),
         InvalidSiteswap::OddSynchronousThrow {
             pair: 0,
-            hand: 1,
-            throw: Throw {
-                value: 3,
-                cross: true
-            }
+            hand: 0,
+            throw: t(3).crossed()
         }
     );
     // "[21]00" (3 / 3 = 1 ball on average): the multiplex throws 2 balls at beat 0, but
@@ -209,18 +202,20 @@ fn invalid_patterns_are_typed() {
         InvalidSiteswap::TooFewLandings {
             beat: 0,
             hand: None,
+            juggler: None,
             thrown: 2,
             landing: 0
         }
     );
     // "(0,2)*" = (0,2)(2,0): the right 2 at beat 0 lands in the right hand at beat 2 and
-    // the left 2 at beat 2 in the left hand at beat 4 = beat 0, where the left hand
-    // throws a 0 (nothing)
+    // the left 2 at beat 2 in the left hand (hand 1) at beat 4 = beat 0, where the left
+    // hand throws a 0 (nothing)
     assert_eq!(
         why("(0,2)*"),
         InvalidSiteswap::TooManyLandings {
             beat: 0,
-            hand: Some(0),
+            hand: Some(1),
+            juggler: None,
             thrown: 0,
             landing: 1
         }
@@ -235,11 +230,11 @@ fn reasons_in_words() {
         ("54", "the average throw 9/2 = 4.5 is not a whole number, so no number of balls fits"),
         ("4441", "the average throw 13/4 = 3.25 is not a whole number, so no number of balls fits"),
         ("432", "collision: 4 at beat 0, 3 at beat 1 and 2 at beat 2 land together on beat 1, which throws only 1"),
-        ("(2x,2)", "collision: 2x at beat 0 and 2 at beat 0 land together on beat 0 in hand 1, which throws only 1"),
+        ("(2x,2)", "collision: 2x at beat 0 and 2 at beat 0 land together on beat 0 in the right hand, which throws only 1"),
         ("(3,3)", "odd throw 3 in synchronous pair 1 (left hand): synchronous throws must be even"),
         ("(4,3x)", "odd throw 3x in synchronous pair 1 (right hand): synchronous throws must be even"),
         ("[21]00", "beat 0 throws 2 but only 0 lands there"),
-        ("(0,2)*", "1 balls land on beat 0 in hand 0, which throws only 0"),
+        ("(0,2)*", "1 balls land on beat 0 in the left hand, which throws only 0"),
     ] {
         assert_eq!(why(p).to_string(), words, "{p}");
         let a = analyze(p).unwrap();
@@ -295,18 +290,66 @@ fn parse_errors_are_typed() {
         ("3)", K::UnopenedPair, 2),
         ("[43", K::UnclosedMultiplex, 4),
         ("(4,4", K::UnclosedPair, 5),
-        ("(4", K::PairMissingComma, 3),
-        ("(4;4)", K::PairExpectedComma(';'), 3),
+        ("(4", K::UnclosedGroup, 3),
+        ("(4 5", K::UnclosedGroup, 5),
+        // no ',' inside: a subpattern, where ';' is no throw
+        ("(4;4)", K::UnknownCharacter(';'), 3),
+        ("(4 5;4)", K::UnknownCharacter(';'), 5),
+        ("(4 5,4)", K::PairExpectedComma('5'), 4),
         ("(4,4]", K::PairExpectedClose(']'), 5),
         ("3]", K::UnopenedMultiplex, 2),
         ("5#1", K::UnknownCharacter('#'), 2),
-        ("(4,4)3", K::AsyncAfterPair, 6),
-        ("3(4,4)", K::PairAfterAsync, 2),
-        ("3*", K::StarWithoutPairs, 2),
         ("(4,4)*3", K::StarNotLast, 7),
-        ("4x", K::CrossOutsidePair, 2),
-        // lower-case x is the throw value 33; only an upper-case X stands alone
-        ("(X,4)", K::CrossWithoutValue, 2),
+        // upper-case letters are modifiers (Juggling Lab): X cannot start a throw
+        ("(X,4)", K::ModifierWithoutThrow('X'), 2),
+        ("3Q", K::UnknownModifier('Q'), 2),
+        ("3BHX", K::UnknownModifier('X'), 4),
+        ("3BLL", K::UnknownModifier('L'), 4),
+        ("3p", K::PassOutsidePassing, 2),
+        ("<3p|3p", K::UnclosedPassing, 7),
+        ("3>", K::UnopenedPassing, 2),
+        ("3|3", K::StrayBar, 2),
+        ("<3|<3>>", K::NestedPassing, 4),
+        ("<3||3>", K::EmptyJuggler, 4),
+        ("<3|33>", K::InconsistentBeats { first: 1, this: 2 }, 6),
+        ("<3|3>3", K::InconsistentJugglers { before: 2, this: 1 }, 6),
+        (
+            "<3p3|3p>",
+            K::JugglerOutOfRange {
+                juggler: 3,
+                jugglers: 2,
+            },
+            2,
+        ),
+        (
+            "<3p0|3p>",
+            K::JugglerOutOfRange {
+                juggler: 0,
+                jugglers: 2,
+            },
+            2,
+        ),
+        ("0x", K::ZeroMarked, 1),
+        ("(3^0)", K::RepeatCount, 5),
+        ("(3^)", K::RepeatCount, 4),
+        ("3^2", K::CaretOutsideGroup, 2),
+        ("(3^2", K::UnclosedGroup, 5),
+        ("(3^2 4)", K::GroupExpectedClose('4'), 6),
+        ("()", K::EmptyGroup, 2),
+        ("3!", K::BangWithoutPair, 2),
+        ("(R4,4)", K::HandSpecifierMisplaced('R'), 2),
+        ("?3", K::Wildcard, 1),
+        ("{43", K::UnclosedBraces, 4),
+        ("{4 3}", K::BraceValue, 4),
+        ("{}", K::BraceValue, 2),
+        ("{10001}", K::ThrowTooLarge(10_000), 1),
+        ("3}", K::UnopenedBraces, 2),
+        ("RL", K::Empty, 3),
+        (
+            "(((3^1000)^1000)^10)",
+            K::TooManyBeats(cascade::pattern::siteswap::MAX_BEATS),
+            1,
+        ),
         ("  ", K::Empty, 3),
         ("[]", K::EmptyMultiplex, 2),
         ("[4[3]]", K::NestedMultiplex, 3),
@@ -325,9 +368,11 @@ fn parse_errors_name_the_position() {
         ("[43", "unbalanced '[': missing ']' at position 4"),
         ("(4,4", "unbalanced '(': missing ')' at position 5"),
         ("5#1", "unknown character '#'"),
-        ("(4,4)3", "cannot mix"),
-        ("3*", "'*' only follows synchronous pairs"),
-        ("4x", "only used inside synchronous pairs"),
+        ("3p", "'p' (a pass) is only used inside '< | >'"),
+        (
+            "<3p3|3p>",
+            "juggler 3 does not exist: the pattern has jugglers 1 to 2 at position 2",
+        ),
         ("", "empty pattern"),
         ("[]", "empty multiplex"),
     ] {
@@ -662,7 +707,11 @@ fn async_beats() -> impl Strategy<Value = Built> {
 }
 
 fn sync_pairs() -> impl Strategy<Value = Built> {
-    let hand = proptest::collection::vec(((0u32..7).prop_map(|v| 2 * v), any::<bool>()), 1..3);
+    // (a 0 cannot cross: "0x" is refused, as Juggling Lab does)
+    let hand = proptest::collection::vec(
+        ((0u32..7).prop_map(|v| 2 * v), any::<bool>()).prop_map(|(v, x)| (v, x && v > 0)),
+        1..3,
+    );
     (
         proptest::collection::vec([hand.clone(), hand], 1..5),
         any::<bool>(),
@@ -688,9 +737,9 @@ proptest! {
 
     /// Vanilla patterns (the permutation test's domain) through the same checks.
     #[test]
-    // (33 is 'x', which after a throw reads as a cross: left out)
+    // (25 is 'p' and 33 'x', which after a throw read as a pass and a cross: left out)
     fn vanilla_analysis_agrees_with_brute_force(
-        ts in proptest::collection::vec((0u32..35).prop_map(|v| if v >= 33 { v + 1 } else { v }), 1..12)
+        ts in proptest::collection::vec((0u32..34).prop_map(|v| if v >= 25 { v + 1 } else { v }).prop_map(|v| if v >= 33 { v + 1 } else { v }), 1..12)
     ) {
         check_built(&Built::async_(ts.into_iter().map(|t| vec![t]).collect()))?;
     }
@@ -698,7 +747,7 @@ proptest! {
     /// Any text: parsing never panics, an error's position lies in or just past the
     /// text, and whatever parses is analyzed without panicking.
     #[test]
-    fn any_text_parses_or_says_where(text in "[0-9a-zA-Z\\[\\]\\(\\),*xX {}#]{0,40}") {
+    fn any_text_parses_or_says_where(text in "[0-9a-zA-Z\\[\\]\\(\\),*xX {}#<>|!^/?pRLBHT]{0,40}") {
         match Siteswap::parse(&text) {
             Ok(ss) => {
                 let a = ss.analyze();
@@ -724,14 +773,7 @@ fn states_hold_any_count() {
     let a = analyze(&format!("[{}]", "1".repeat(35))).unwrap();
     assert_eq!(a.states, vec!["z"]);
     // a throw made in code above the notation's 35 is written the same way
-    assert_eq!(
-        Throw {
-            value: 36,
-            cross: true
-        }
-        .to_string(),
-        "{36}x"
-    );
+    assert_eq!(Throw::new(36).crossed().to_string(), "{36}x");
 }
 
 /// The length limit: the longest pattern is analyzed, one character more is refused at
