@@ -1,0 +1,296 @@
+//! The generator against brute force: every sequence of throws counted by the
+//! permutation test (Buhler et al. 1994), rotations folded by comparing them, states
+//! flown from the periodic pattern; and the closed form (b+1)^p − b^p.
+
+use cascade::pattern::generate::{generate, GenerateError, GenerateSpec, Ground};
+use cascade::pattern::siteswap::ValidSiteswap;
+use std::collections::{HashMap, HashSet};
+
+/// What brute force finds for one (balls, max throw, period): counts of patterns up to
+/// rotation (all, prime, ground, excited) and of sequences (every rotation).
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+struct Counts {
+    necklaces: u64,
+    prime: u64,
+    ground: u64,
+    excited: u64,
+    prime_ground: u64,
+    sequences: u64,
+}
+
+/// The permutation test: i ↦ (i + t_i) mod p is a permutation.
+fn valid(ts: &[u32]) -> bool {
+    let p = ts.len();
+    let mut seen = vec![false; p];
+    ts.iter().enumerate().all(|(i, &t)| {
+        let j = (i + t as usize) % p;
+        !std::mem::replace(&mut seen[j], true)
+    })
+}
+
+/// The states at each beat, flown from the periodic pattern: bit k set when a ball
+/// thrown before beat t lands at t + k.
+fn states(ts: &[u32]) -> Vec<u64> {
+    let p = ts.len() as i64;
+    let h = *ts.iter().max().unwrap() as i64;
+    (0..p)
+        .map(|t| {
+            let mut s = 0u64;
+            for back in 1..=h.max(1) * 2 + p {
+                let beat = t - back;
+                let v = ts[beat.rem_euclid(p) as usize] as i64;
+                let lands = beat + v;
+                if v > 0 && lands >= t {
+                    s |= 1 << (lands - t);
+                }
+            }
+            s
+        })
+        .collect()
+}
+
+/// Brute force over all (h + 1)^p sequences, by balls.
+fn brute(h: u32, p: usize) -> HashMap<u32, Counts> {
+    let mut out: HashMap<u32, Counts> = HashMap::new();
+    let mut ts = vec![0u32; p];
+    loop {
+        if valid(&ts) {
+            let b = ts.iter().sum::<u32>() / p as u32;
+            let c = out.entry(b).or_default();
+            c.sequences += 1;
+            // the greatest rotation stands for its pattern
+            let canonical = (0..p).all(|r| {
+                let rot: Vec<u32> = (0..p).map(|i| ts[(i + r) % p]).collect();
+                rot <= ts
+            });
+            if canonical {
+                let st = states(&ts);
+                let prime = st.iter().collect::<HashSet<_>>().len() == p;
+                let ground = st.contains(&((1u64 << b) - 1));
+                c.necklaces += 1;
+                c.prime += prime as u64;
+                c.ground += ground as u64;
+                c.excited += !ground as u64;
+                c.prime_ground += (prime && ground) as u64;
+            }
+        }
+        // next sequence
+        let mut i = 0;
+        loop {
+            if i == p {
+                return out;
+            }
+            ts[i] += 1;
+            if ts[i] <= h {
+                break;
+            }
+            ts[i] = 0;
+            i += 1;
+        }
+    }
+}
+
+fn count(spec: &GenerateSpec) -> u64 {
+    let g = generate(spec, false, None).unwrap_or_else(|e| panic!("{spec:?}: {e}"));
+    assert_eq!(g.count, g.patterns.len() as u64);
+    g.count
+}
+
+/// Every (B, H, P) with B ≤ 4, H ≤ 7, P ≤ 6: the generator's counts equal brute
+/// force's, plain, prime, ground, excited and with every rotation; every pattern listed
+/// is valid, has B balls, period P and throws up to H, is its own greatest rotation, and
+/// none is listed twice. Exact counts: no tolerance.
+#[test]
+fn counts_equal_brute_force() {
+    for h in 1..=7u32 {
+        for p in 1..=6usize {
+            let bf = brute(h, p);
+            for b in 0..=4u32 {
+                let want = bf.get(&b).copied().unwrap_or_default();
+                let spec = GenerateSpec::new(b, h).period(p as u64, p as u64);
+                let g = generate(&spec, false, None).unwrap();
+                let what = format!("b={b} h={h} p={p}");
+                assert_eq!(g.count, want.necklaces, "{what}");
+                let distinct: HashSet<&String> = g.patterns.iter().collect();
+                assert_eq!(distinct.len(), g.patterns.len(), "{what}: a pattern twice");
+                for text in &g.patterns {
+                    let v = ValidSiteswap::parse(text).unwrap_or_else(|e| panic!("{what}: {e}"));
+                    assert_eq!((v.balls(), v.period()), (b, p as u64), "{what}: {text}");
+                    assert!(v.max_throw() <= h, "{what}: {text}");
+                    let ts: Vec<u32> = text.chars().map(|c| c.to_digit(36).unwrap()).collect();
+                    assert!(
+                        (0..p).all(|r| (0..p).map(|i| ts[(i + r) % p]).collect::<Vec<_>>() <= ts),
+                        "{what}: {text} is not its greatest rotation"
+                    );
+                }
+                assert_eq!(count(&spec.clone().prime(true)), want.prime, "{what} prime");
+                assert_eq!(
+                    count(&spec.clone().ground(Ground::Ground)),
+                    want.ground,
+                    "{what} ground"
+                );
+                assert_eq!(
+                    count(&spec.clone().ground(Ground::Excited)),
+                    want.excited,
+                    "{what} excited"
+                );
+                assert_eq!(
+                    count(&spec.clone().prime(true).ground(Ground::Ground)),
+                    want.prime_ground,
+                    "{what} prime ground"
+                );
+                assert_eq!(
+                    count(&spec.clone().rotations(true)),
+                    want.sequences,
+                    "{what} rotations"
+                );
+            }
+        }
+    }
+}
+
+/// With throws up to b·p (no bound in effect), exactly (b+1)^p − b^p sequences of
+/// length p have b balls (Buhler, Eisenbud, Graham & Wright 1994, Theorem 2).
+#[test]
+fn sequences_follow_the_closed_form() {
+    for (b, p) in [
+        (1u32, 5u32),
+        (2, 4),
+        (2, 5),
+        (3, 3),
+        (3, 4),
+        (4, 3),
+        (5, 2),
+        (6, 2),
+    ] {
+        let spec = GenerateSpec::new(b, b * p)
+            .period(p as u64, p as u64)
+            .rotations(true);
+        let want = (b as u64 + 1).pow(p) - (b as u64).pow(p);
+        assert_eq!(count(&spec), want, "b={b} p={p}");
+    }
+}
+
+/// Prime patterns with the period left open: every one found by brute force up to the
+/// longest possible period (the number of states, C(h, b)), and the same as asking
+/// period by period.
+#[test]
+fn prime_patterns_with_an_open_period() {
+    for (b, h) in [(2u32, 4u32), (3, 5), (2, 5), (3, 6)] {
+        let states = (1..=h as u64).product::<u64>()
+            / ((1..=b as u64).product::<u64>() * (1..=(h - b) as u64).product::<u64>());
+        let open = count(&GenerateSpec::new(b, h).prime(true));
+        let by_period: u64 = (1..=states)
+            .map(|p| count(&GenerateSpec::new(b, h).period(p, p).prime(true)))
+            .sum();
+        assert_eq!(open, by_period, "b={b} h={h}");
+        // brute force where it is cheap: periods up to 6 hold every prime pattern of
+        // C(4, 2) = 6 states
+        if states <= 6 {
+            let bf: u64 = (1..=states as usize)
+                .map(|p| brute(h, p).get(&b).map(|c| c.prime).unwrap_or(0))
+                .sum();
+            assert_eq!(open, bf, "b={b} h={h}");
+        }
+    }
+}
+
+/// Ranges, filters, the limit, multiplex, synchronous and passing patterns: what is
+/// listed is valid, has the balls asked for and obeys the filters.
+#[test]
+fn options_list_valid_patterns() {
+    // a period range is the union of its periods
+    let range = count(&GenerateSpec::new(3, 5).period(2, 4));
+    let sum: u64 = (2..=4)
+        .map(|p| count(&GenerateSpec::new(3, 5).period(p, p)))
+        .sum();
+    assert_eq!(range, sum);
+    // include / exclude are regular expressions over the text
+    let g = generate(
+        &GenerateSpec::new(3, 7)
+            .period(1, 5)
+            .include("^5")
+            .exclude("0"),
+        false,
+        None,
+    )
+    .unwrap();
+    assert!(
+        !g.patterns.is_empty()
+            && g.patterns
+                .iter()
+                .all(|p| p.starts_with('5') && !p.contains('0'))
+    );
+    // the limit stops the search
+    assert_eq!(count(&GenerateSpec::new(3, 9).period(1, 8).limit(7)), 7);
+    for spec in [
+        GenerateSpec::new(4, 4).period(1, 3).multiplex(2),
+        GenerateSpec::new(3, 4).period(2, 4).sync(true),
+        GenerateSpec::new(4, 6).period(2, 4).sync(true).multiplex(2),
+        GenerateSpec::new(6, 4).period(1, 2).jugglers(2),
+        GenerateSpec::new(7, 4).period(1, 2).jugglers(2),
+        GenerateSpec::new(8, 4).period(2, 2).jugglers(2).sync(true),
+        GenerateSpec::new(9, 4).period(1, 1).jugglers(3),
+        GenerateSpec::new(6, 3)
+            .period(1, 2)
+            .jugglers(2)
+            .multiplex(2),
+        GenerateSpec::new(9, 3)
+            .period(1, 1)
+            .jugglers(3)
+            .multiplex(2),
+    ] {
+        let g = generate(&spec, false, None).unwrap();
+        assert!(g.count > 0, "{spec:?}");
+        let distinct: HashSet<&String> = g.patterns.iter().collect();
+        assert_eq!(distinct.len(), g.patterns.len(), "{spec:?}");
+        for text in &g.patterns {
+            let v = ValidSiteswap::parse(text).unwrap_or_else(|e| panic!("{spec:?}: {e}"));
+            assert_eq!(v.balls(), spec.balls, "{text}");
+            assert_eq!(v.jugglers(), spec.jugglers, "{text}");
+            assert!(v.max_throw() <= spec.max_throw, "{text}");
+            assert_eq!(
+                v.is_multiplex(),
+                v.is_multiplex() && spec.multiplex > 1,
+                "{text}"
+            );
+        }
+    }
+    // a known list, worked by hand: the 3-ball sync patterns of one pair with throws up
+    // to 4 ((4,2x) alone lands two balls in the left hand; it needs its mirror)
+    let mut g = generate(
+        &GenerateSpec::new(3, 4).period(2, 2).sync(true),
+        false,
+        None,
+    )
+    .unwrap();
+    g.patterns.sort();
+    assert_eq!(g.patterns, ["(2,4)", "(2x,4x)", "(4,2)", "(4x,2x)"]);
+}
+
+/// Bad settings are refused with the value and what is allowed.
+#[test]
+fn bad_settings_say_why() {
+    let e = generate(&GenerateSpec::new(3, 36).period(3, 3), false, None).unwrap_err();
+    assert_eq!(e.to_string(), "max-throw = 36 is out of range: 1 to 35");
+    let e = generate(&GenerateSpec::new(3, 5), false, None).unwrap_err();
+    assert_eq!(e, GenerateError::NeedPeriod);
+    let e = generate(&GenerateSpec::new(3, 5).period(4, 2), false, None).unwrap_err();
+    assert_eq!(e, GenerateError::EmptyPeriodRange { min: 4, max: 2 });
+    let e = generate(
+        &GenerateSpec::new(3, 5).period(3, 3).sync(true),
+        false,
+        None,
+    )
+    .unwrap_err();
+    assert!(matches!(e, GenerateError::OddSyncPeriod { .. }), "{e}");
+    let e = generate(&GenerateSpec::new(12, 35).period(3, 3), false, None).unwrap_err();
+    assert!(matches!(e, GenerateError::TooManyStates { .. }), "{e}");
+    let e = generate(
+        &GenerateSpec::new(3, 5).period(3, 3).include("("),
+        false,
+        None,
+    )
+    .unwrap_err();
+    assert!(matches!(e, GenerateError::BadRegex { .. }), "{e}");
+}
