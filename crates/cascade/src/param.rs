@@ -225,6 +225,13 @@ params! {
     HandSeparation => "hand separation", "m", Range::new(0.0, true, 10.0, true);
     /// How far outside its throw point a hand catches.
     CatchOffset => "catch offset", "m", Range::new(0.0, true, 10.0, true);
+    /// Distance between two passing jugglers (the diameter of the circle several stand
+    /// on, facing its centre).
+    PassingDistance => "passing distance", "m", Range::new(0.0, false, 50.0, true);
+    /// Height of the floor bounced throws meet, relative to the throw points.
+    FloorHeight => "floor height", "m", Range::new(-1e3, true, 0.0, false);
+    /// Coefficient of restitution of a bounce: the vertical speed kept.
+    Restitution => "coefficient of restitution", "", Range::new(0.0, false, 1.0, true);
     /// Motor noise: σ of the release time.
     SigmaTime => "σ of the release time", "s", Range::at_least(0.0);
     /// Motor noise: σ of the launch speed.

@@ -88,7 +88,10 @@ fn hands_are_points_in_space() {
             "catch_height_m",
             "catch_offset_m",
             "depth_offset_m",
+            "floor_height_m",
             "hands",
+            "passing_distance_m",
+            "restitution",
             "scoop_depth_m",
             "separation_m"
         ]
@@ -658,4 +661,153 @@ fn plans_refly_in_space() {
         let planar: Launch = *l.planar();
         assert_eq!(planar.speed_m_s(), p.speed_m_s);
     }
+}
+
+/// Passing (issue 16): two jugglers 2.5 m apart facing each other, juggler 0 at the
+/// origin facing +z (its right hand at -x), juggler 1 at z = 2.5 facing -z (its right
+/// hand at +x); "<3p|3p><3|3>" flies every throw, the passes across to the partner's
+/// hand a self-throw of 3 would reach (right to left), with quadratic drag: each launch,
+/// re-flown by the model from its throw point for its flight time, lands on its catch
+/// point within 1e-9 m (the aim's own acceptance, re-checked here by flying it).
+#[test]
+fn passing_patterns_fly_between_jugglers() {
+    let hands = Hands::default().for_jugglers(2);
+    let pts: Vec<(Vec3, Vec3, u32)> = hands
+        .hands()
+        .iter()
+        .map(|h| (h.throw_m, h.catch_m, h.juggler))
+        .collect();
+    let close = |a: Vec3, b: Vec3| norm(sub(a, b)) < 1e-15;
+    let want = [
+        ([-0.15, 0.0, 0.0], [-0.25, 0.0, 0.0], 0),
+        ([0.15, 0.0, 0.0], [0.25, 0.0, 0.0], 0),
+        ([0.15, 0.0, 2.5], [0.25, 0.0, 2.5], 1),
+        ([-0.15, 0.0, 2.5], [-0.25, 0.0, 2.5], 1),
+    ];
+    assert_eq!(pts.len(), 4);
+    for (got, want) in pts.iter().zip(want) {
+        assert!(
+            close(got.0, want.0) && close(got.1, want.1) && got.2 == want.2,
+            "{got:?} vs {want:?}"
+        );
+    }
+    let model = Model::Quadratic(QuadraticDrag::new(G, 0.02).unwrap());
+    let j = juggle("<3p|3p><3|3>", 0.3, 0.5, Hands::default(), model);
+    assert_eq!(j.hands().hands().len(), 4);
+    let space = Space::new(model);
+    let plans: Vec<_> = j.plans().iter().filter(|p| p.value > 0).collect();
+    assert_eq!(plans.len(), 4);
+    for p in &plans {
+        let launch = cascade::flight::Launch3::from_velocity(p.launch_velocity_m_s).unwrap();
+        let s = space.state(&launch, p.flight_time_s).unwrap();
+        let at = [
+            p.from_m[0] + s.position_m[0],
+            p.from_m[1] + s.position_m[1],
+            p.from_m[2] + s.position_m[2],
+        ];
+        let miss = norm(sub(at, p.to_m));
+        assert!(miss < 1e-9, "{}: misses its catch by {miss} m", p.label);
+        assert_eq!(p.from_m, j.hands().throw_point(p.hand));
+        assert_eq!(p.to_m, j.hands().catch_point(p.catch_hand));
+    }
+    // the passes: juggler 0's right (hand 0) to juggler 1's left (hand 3), juggler 1's
+    // right (hand 2) to juggler 0's left (hand 1); the selfs cross each juggler's hands
+    let pairs: Vec<(&str, u8, u8)> = plans
+        .iter()
+        .map(|p| (p.label.as_str(), p.hand, p.catch_hand))
+        .collect();
+    assert_eq!(
+        pairs,
+        [("3p", 0, 3), ("3p", 2, 1), ("3", 1, 0), ("3", 3, 2)]
+    );
+    // every ball of both jugglers is simulated and checked for collisions together
+    let r = j.report().run().unwrap();
+    assert_eq!(r.analysis.balls, Some(6));
+    assert!(r.collision.closest.is_some());
+}
+
+/// Bounces (issue 16): "3B" without drag against the closed form of a bounce: released
+/// at vy from the throw point h = 1 m above the floor, it meets the floor after
+/// t₁ = (vy + √(vy² + 2gh))/g, leaves it at e·√(vy² + 2gh) (e = √0.9) and is at the catch
+/// height T − t₁ later, with the horizontal velocity the distance over T; and with
+/// quadratic drag, the bounce re-flown lands in the catching hand within 1e-9 m. "5B"
+/// (lift) is thrown up, "5BF" (force) down; a catch below the floor is refused with the
+/// reason.
+#[test]
+fn bounced_throws_land_in_the_hand() {
+    use cascade::pattern::bounce;
+    let e = 0.9f64.sqrt();
+    let j = juggle("3B", 0.3, 0.4, Hands::default(), ideal());
+    let p = &j.plans()[0];
+    let b = p.bounce.expect("3B bounces");
+    let (t, h) = (p.flight_time_s, 1.0);
+    let v = p.launch_velocity_m_s;
+    let v1 = (v[1] * v[1] + 2.0 * G * h).sqrt();
+    let t1 = (v[1] + v1) / G;
+    let tau = t - t1;
+    assert!(
+        (b.floor_time_s - t1).abs() < 1e-12,
+        "{} vs {t1}",
+        b.floor_time_s
+    );
+    assert!((b.rebound_velocity_m_s[1] - e * v1).abs() < 1e-12);
+    let y_end = -1.0 + e * v1 * tau - 0.5 * G * tau * tau;
+    assert!((y_end - p.to_m[1]).abs() < 1e-12, "ends at y = {y_end}");
+    assert!((v[0] - (p.to_m[0] - p.from_m[0]) / t).abs() < 1e-12);
+    assert!(v[1] < 0.0, "a 3B at 0.3 s beats is thrown down: {v:?}");
+    // with quadratic drag, re-flown: to the floor, rebound, to the catch
+    let model = Model::Quadratic(QuadraticDrag::new(G, 0.02).unwrap());
+    for (pattern, up) in [("3B", false), ("5B", true), ("5BF", false), ("5BL", true)] {
+        let j = juggle(pattern, 0.3, 0.4, Hands::default(), model);
+        let space = Space::new(model);
+        for p in j.plans().iter().filter(|p| p.value > 0) {
+            let b = p.bounce.unwrap();
+            let (at, ..) = bounce::fly(
+                &space,
+                p.from_m,
+                p.launch_velocity_m_s,
+                p.flight_time_s,
+                -1.0,
+                e,
+            )
+            .unwrap();
+            let miss = norm(sub(at, p.to_m));
+            assert!(miss < 1e-9, "{pattern}: misses its catch by {miss} m");
+            assert_eq!(p.to_m, j.hands().catch_point(p.catch_hand));
+            assert!(b.floor_time_s > 0.0 && b.floor_time_s < p.flight_time_s);
+            assert_eq!(
+                p.launch_velocity_m_s[1] > 0.0,
+                up,
+                "{pattern}: {:?}",
+                p.launch_velocity_m_s
+            );
+        }
+        // the simulation flies both arcs: every ball stays above the floor
+        let r = j.report().periods(2.0).sample_step_s(0.005).run().unwrap();
+        let mut lowest = f64::INFINITY;
+        let mut csv = Vec::new();
+        r.write_trajectory_csv(&mut csv).unwrap();
+        for line in String::from_utf8(csv).unwrap().lines().skip(1) {
+            let y: f64 = line.split(',').nth(3).unwrap().parse().unwrap();
+            lowest = lowest.min(y);
+        }
+        assert!(
+            lowest > -1.0 - 1e-6 && lowest < -0.9,
+            "{pattern}: lowest {lowest} m"
+        );
+    }
+    // catches below the floor cannot be reached by a bounce: the error says why
+    let below = Hands::builder().catch_height_m(-1.5).build().unwrap();
+    let err = Juggle::new(
+        ValidSiteswap::parse("3B").unwrap(),
+        Timing::new(0.3, Dwell::Ratio(0.4)).unwrap(),
+        below,
+        ideal(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("the floor must be below the throw and catch points"),
+        "{err}"
+    );
 }

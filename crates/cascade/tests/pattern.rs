@@ -380,3 +380,53 @@ fn trajectory_csv() {
         "{text}"
     );
 }
+
+/// Early 1s (issue 16, Juggling Lab's convention): with b = 0.3 s and r = 0.6 (D = 0.36 s)
+/// the 1 of "51" would fly b - D < 0 and is refused; thrown early it leaves D - b/2 =
+/// 0.21 s before its beat and flies b/2 = 0.15 s, caught where it always was (at the next
+/// beat's throw minus the dwell); the simulation's ball is in flight from the early
+/// release to that catch. The 5 keeps its beat. Off by default.
+#[test]
+fn early_ones_fly_half_a_beat() {
+    let ss = || ValidSiteswap::parse("51").unwrap();
+    let t = Timing::new(0.3, Dwell::Ratio(0.6)).unwrap();
+    assert!(Juggle::new(
+        ss(),
+        t,
+        Hands::default(),
+        Model::Ideal(Ideal::new(G).unwrap())
+    )
+    .is_err());
+    let t = t.with_early_ones(true);
+    assert!((t.flight_time_s(1) - 0.15).abs() < 1e-15);
+    assert!((t.release_lead_s(1) - 0.21).abs() < 1e-15);
+    assert_eq!(t.release_lead_s(5), 0.0);
+    assert!((t.flight_time_s(5) - (1.5 - 0.36)).abs() < 1e-15);
+    let j = Juggle::new(
+        ss(),
+        t,
+        Hands::default(),
+        Model::Ideal(Ideal::new(G).unwrap()),
+    )
+    .unwrap();
+    let one = j.plans().iter().find(|p| p.value == 1).unwrap();
+    assert!((one.flight_time_s - 0.15).abs() < 1e-15);
+    // the 1 of beat 1 leaves at 0.3 - 0.21 = 0.09 s: in flight just after, held just before
+    let r = j.report().periods(2.0).sample_step_s(0.01).run().unwrap();
+    let mut csv = Vec::new();
+    r.write_trajectory_csv(&mut csv).unwrap();
+    let text = String::from_utf8(csv).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let flying_at = |t: f64| {
+        rows.iter()
+            .filter(|r| (r[0].parse::<f64>().unwrap() - t).abs() < 1e-9 && r[5] == "in_flight")
+            .count()
+    };
+    // the early 1 leaves at 0.09 s: one more ball aloft at 0.10 s than at 0.08 s (the 5s
+    // thrown at beats 0 and -2 fly through both instants)
+    assert_eq!(flying_at(0.1), flying_at(0.08) + 1, "{}", &text[..400]);
+}

@@ -150,6 +150,10 @@ pub enum NoiseError {
     /// The pattern has no throws.
     #[error("the pattern has no throws to perturb")]
     NoThrows,
+    /// A pattern with throws the noise model does not perturb yet (bounces, 1s thrown
+    /// early).
+    #[error("{0} are not perturbed yet: the Monte Carlo flies throws caught from the air, each on its beat")]
+    NotModelled(&'static str),
     /// The pattern fails without any noise.
     #[error("the pattern fails without noise: {cause} at throw {throw} ({hint})")]
     NominalFailure {
@@ -666,6 +670,17 @@ impl Builder {
         &self,
         juggle: &Juggle<M>,
     ) -> Result<MonteCarlo<M>, NoiseError> {
+        if juggle.plans().iter().any(|p| p.bounce.is_some()) {
+            return Err(NoiseError::NotModelled("bounced throws"));
+        }
+        let timing = juggle.timing();
+        if juggle
+            .plans()
+            .iter()
+            .any(|p| timing.release_lead_s(p.value) > 0.0)
+        {
+            return Err(NoiseError::NotModelled("1s thrown early"));
+        }
         MonteCarlo::prepare(self, juggle, juggle.model().clone())
     }
 }

@@ -94,8 +94,16 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
         let max_v = self.max_value as i64;
         let ring = (self.max_value + 2) as usize;
         let mut rng = Rng::for_trial(self.seed, index);
-        let mut pending: Vec<Vec<Incoming>> = vec![Vec::new(); 2 * ring];
-        let mut last_release: [Option<(f64, f64)>; 2] = [None, None];
+        // every hand of every juggler (2 per juggler: passing patterns have more)
+        let nh = self
+            .planned
+            .iter()
+            .map(|p| p.hand.max(p.catch_hand) as usize + 1)
+            .max()
+            .unwrap_or(2)
+            .max(2);
+        let mut pending: Vec<Vec<Incoming>> = vec![Vec::new(); nh * ring];
+        let mut last_release: Vec<Option<(f64, f64)>> = vec![None; nh];
         let mut aloft: Vec<Aloft> = Vec::new();
         let mut fail: Option<Failure> = None;
         let mut stop_beat = i64::MAX;
@@ -116,7 +124,7 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
                 if beat > stop_beat {
                     break 'outer;
                 }
-                let slot = 2 * (beat as usize % ring) + ev.hand as usize;
+                let slot = nh * (beat as usize % ring) + ev.hand as usize;
                 let mut incoming = std::mem::take(&mut pending[slot]);
                 let nominal = beat as f64 * b;
                 let carried = incoming
@@ -233,7 +241,7 @@ impl<M: FlightModel + Clone> MonteCarlo<M> {
                         continue;
                     }
                     aloft.push(a);
-                    let land_slot = 2 * (land_beat as usize % ring) + p.catch_hand as usize;
+                    let land_slot = nh * (land_beat as usize % ring) + p.catch_hand as usize;
                     pending[land_slot].push(Incoming {
                         index: j,
                         throw_beat: beat,

@@ -63,7 +63,8 @@
 //! assert!(Hands::builder().catch_offset_m(-0.1).build().is_err());
 //! ```
 
-use super::siteswap::ValidSiteswap;
+use super::bounce::{self, Bounced};
+use super::siteswap::{BounceStyle, Modifier, ValidSiteswap};
 use crate::design::{launch_for_time_and_distance, DesignError};
 use crate::flight::{FlightError, FlightModel, Ideal, Launch3, Model, Space, Vec3};
 use crate::param::{Param, ParamError, Range, PATTERN_BEAT, PATTERN_MIN_FLIGHT_S};
@@ -101,6 +102,16 @@ pub enum JuggleError {
         /// Distance, m.
         distance_m: f64,
     },
+    /// A pattern the physics does not fly yet (its notation is read and analysed).
+    #[error(
+        "{pattern}: {what} are not flown yet (the notation is analysed by `cascade siteswap`)"
+    )]
+    Unsupported {
+        /// The pattern.
+        pattern: String,
+        /// What it has that is not flown ("passes between jugglers", "bounced throws").
+        what: &'static str,
+    },
     /// A report's periods and sample step ask for more than
     /// [`MAX_SAMPLES`](super::report::MAX_SAMPLES) samples (times × balls).
     #[error("{periods} periods sampled every {sample_step_s} s make more than 10 000 000 ball positions")]
@@ -131,6 +142,9 @@ pub struct Timing {
     /// Whether the dwell was given as a ratio (errors name what was given).
     #[serde(skip)]
     ratio_given: bool,
+    /// Whether a 1 the dwell leaves too little flight is thrown early
+    /// ([`Timing::with_early_ones`]).
+    early_ones: bool,
 }
 
 impl Timing {
@@ -151,7 +165,27 @@ impl Timing {
             vacant_s: cycle - dwell_s,
             dwell_ratio: dwell_s / cycle,
             ratio_given: matches!(dwell, Dwell::Ratio(_)),
+            early_ones: false,
         })
+    }
+
+    /// The same timing with 1s thrown early, as Juggling Lab throws them: a 1 whose
+    /// flight b - D would be shorter than half a beat leaves D - b/2 before its beat and
+    /// flies b/2 (its catch, at the next beat's throw minus the dwell, stays where it
+    /// was). Off (the default): every throw leaves on its beat.
+    pub fn with_early_ones(mut self, on: bool) -> Self {
+        self.early_ones = on;
+        self
+    }
+
+    /// Whether 1s are thrown early.
+    pub fn early_ones(&self) -> bool {
+        self.early_ones
+    }
+
+    /// How long before its beat a throw of `value` leaves, s: 0, but for an early 1.
+    pub fn release_lead_s(&self, value: u32) -> f64 {
+        self.flight_time_s(value) - (value as f64 * self.beat_s - self.dwell_s)
     }
 
     /// Whether a throw of `value` ≥ 1 beats flies at least [`PATTERN_MIN_FLIGHT_S`];
@@ -198,9 +232,15 @@ impl Timing {
         self.dwell_ratio
     }
 
-    /// Flight time of a throw of `value` beats: value·b - D, s.
+    /// Flight time of a throw of `value` beats: value·b - D, s (for an early 1, at least
+    /// b/2).
     pub fn flight_time_s(&self, value: u32) -> f64 {
-        value as f64 * self.beat_s - self.dwell_s
+        let f = value as f64 * self.beat_s - self.dwell_s;
+        if self.early_ones && value == 1 {
+            f.max(0.5 * self.beat_s)
+        } else {
+            f
+        }
     }
 
     /// Both sides of Shannon's theorem (F + D)·H and (V + D)·N for a uniform pattern of
@@ -235,7 +275,10 @@ pub struct Hands {
     catch_height_m: f64,
     catch_offset_m: f64,
     depth_offset_m: [f64; 2],
+    floor_height_m: f64,
     hands: Vec<Hand>,
+    passing_distance_m: f64,
+    restitution: f64,
     scoop_depth_m: f64,
     separation_m: f64,
 }
@@ -255,6 +298,8 @@ impl Hands {
     pub const DEFAULT_CATCH_OFFSET_M: f64 = 0.1;
     /// Default depth of the scoop, m.
     pub const DEFAULT_SCOOP_DEPTH_M: f64 = 0.05;
+    /// Default distance between two passing jugglers, m.
+    pub const DEFAULT_PASSING_DISTANCE_M: f64 = 2.5;
 
     /// A builder starting from the defaults ([`Hands::DEFAULT_SEPARATION_M`],
     /// [`Hands::DEFAULT_CATCH_OFFSET_M`], [`Hands::DEFAULT_SCOOP_DEPTH_M`], catch height
@@ -286,6 +331,58 @@ impl Hands {
     /// Depth of the scoop the hand carries a ball through, m.
     pub fn scoop_depth_m(&self) -> f64 {
         self.scoop_depth_m
+    }
+
+    /// Distance between two passing jugglers, m.
+    pub fn passing_distance_m(&self) -> f64 {
+        self.passing_distance_m
+    }
+
+    /// Height of the floor bounced throws meet, relative to the throw points, m.
+    pub fn floor_height_m(&self) -> f64 {
+        self.floor_height_m
+    }
+
+    /// Coefficient of restitution of a bounce (the vertical speed kept).
+    pub fn restitution(&self) -> f64 {
+        self.restitution
+    }
+
+    /// The same hands for `jugglers` jugglers (their hands 2j and 2j + 1: right, left):
+    /// on a circle of diameter [`Hands::passing_distance_m`], facing its centre; juggler
+    /// 0 where one juggler stands, facing +z (the viewer), so two face each other
+    /// across the distance along z. One juggler: these hands.
+    pub fn for_jugglers(&self, jugglers: u32) -> Hands {
+        let one = &self.hands;
+        if jugglers <= 1 || one.len() != 2 {
+            return self.clone();
+        }
+        let r = 0.5 * self.passing_distance_m;
+        let mut hands = Vec::with_capacity(2 * jugglers as usize);
+        for j in 0..jugglers {
+            // juggler j at angle θ on the circle around (0, 0, r), facing the centre:
+            // forward f = (sin θ, 0, cos θ), its right (f × up) = (-cos θ, 0, sin θ)
+            let th = std::f64::consts::TAU * j as f64 / jugglers as f64;
+            let (s, c) = th.sin_cos();
+            let at = [-r * s, 0.0, r - r * c];
+            // a point of the one-juggler layout (its +x toward the left hand, +z forward)
+            // placed for juggler j: at + x·left + z·forward, left = (cos θ, 0, -sin θ)
+            let place = |p: Vec3| -> Vec3 {
+                let (x, y, z) = (p[0], p[1], p[2]);
+                [at[0] + x * c + z * s, y, at[2] - x * s + z * c]
+            };
+            for h in one {
+                hands.push(Hand {
+                    catch_m: place(h.catch_m),
+                    juggler: j,
+                    throw_m: place(h.throw_m),
+                });
+            }
+        }
+        Hands {
+            hands,
+            ..self.clone()
+        }
     }
 
     /// Every hand, in the siteswap's order.
@@ -320,6 +417,9 @@ pub struct HandsBuilder {
     catch_height_m: f64,
     depth_offset_m: [f64; 2],
     scoop_depth_m: f64,
+    passing_distance_m: f64,
+    floor_height_m: f64,
+    restitution: f64,
 }
 
 impl Default for HandsBuilder {
@@ -330,6 +430,9 @@ impl Default for HandsBuilder {
             catch_height_m: 0.0,
             depth_offset_m: [0.0; 2],
             scoop_depth_m: Hands::DEFAULT_SCOOP_DEPTH_M,
+            passing_distance_m: Hands::DEFAULT_PASSING_DISTANCE_M,
+            floor_height_m: super::bounce::DEFAULT_FLOOR_HEIGHT_M,
+            restitution: super::bounce::DEFAULT_RESTITUTION,
         }
     }
 }
@@ -367,6 +470,26 @@ impl HandsBuilder {
         self
     }
 
+    /// Distance between two passing jugglers, m (in (0, 50]; default 2.5).
+    pub fn passing_distance_m(mut self, m: f64) -> Self {
+        self.passing_distance_m = m;
+        self
+    }
+
+    /// Height of the floor for bounced throws, relative to the throw points, m (in
+    /// [-1000, 0); default -1).
+    pub fn floor_height_m(mut self, m: f64) -> Self {
+        self.floor_height_m = m;
+        self
+    }
+
+    /// Coefficient of restitution of a bounce (in (0, 1]; default √0.9, 90 % of the
+    /// energy kept, as Juggling Lab).
+    pub fn restitution(mut self, e: f64) -> Self {
+        self.restitution = e;
+        self
+    }
+
     /// The hands, or the first value out of range ([`Param::HandSeparation`],
     /// [`Param::CatchOffset`], [`Param::CatchHeight`], [`Param::DepthOffset`],
     /// [`Param::ScoopDepth`]).
@@ -378,6 +501,9 @@ impl HandsBuilder {
             Param::DepthOffset.check(z)?;
         }
         Param::ScoopDepth.check(self.scoop_depth_m)?;
+        Param::PassingDistance.check(self.passing_distance_m)?;
+        Param::FloorHeight.check(self.floor_height_m)?;
+        Param::Restitution.check(self.restitution)?;
         Ok(self.layout())
     }
 
@@ -396,6 +522,9 @@ impl HandsBuilder {
             catch_offset_m: self.catch_offset_m,
             depth_offset_m: depth,
             hands: vec![hand(-w, -w - c, depth[0]), hand(w, w + c, depth[1])],
+            floor_height_m: self.floor_height_m,
+            passing_distance_m: self.passing_distance_m,
+            restitution: self.restitution,
             scoop_depth_m: self.scoop_depth_m,
             separation_m: self.separation_m,
         }
@@ -419,6 +548,9 @@ pub struct ThrowPlan {
     pub azimuth_deg: f64,
     /// Beat of the throw within the hand period.
     pub beat: u64,
+    /// A bounced throw: where and when it meets the floor and how it leaves it (None
+    /// for a throw caught from the air).
+    pub bounce: Option<Bounced>,
     /// Catching hand.
     pub catch_hand: u8,
     /// Horizontal distance from throw point to catch point, m, negative when the catch
@@ -455,6 +587,11 @@ pub struct ThrowPlan {
     /// The drag-free launch to the same catch point in the same time.
     #[serde(skip)]
     ideal_launch: Option<Launch3>,
+}
+
+/// The index in [`Hands::hands`] of juggler `j`'s hand `h` (0 right, 1 left).
+fn hand_index(j: u32, h: u8) -> u8 {
+    u8::try_from(2 * j + h as u32).unwrap_or(u8::MAX)
 }
 
 /// A designed or aimed launch is only planned if it re-flies to its catch point within
@@ -540,6 +677,27 @@ struct Aimed {
     apex_height_m: Option<f64>,
     apex_m: Option<Vec3>,
     residual: f64,
+    bounce: Option<Bounced>,
+}
+
+impl Aimed {
+    /// A bounced throw aimed (no apex reported: its path has two arcs); its residual is
+    /// the miss relative to `scale`, m.
+    fn bounced(b: Bounced, scale: f64) -> Result<Self, JuggleError> {
+        let launch =
+            Launch3::from_velocity(b.launch_velocity_m_s).map_err(|e| JuggleError::Design {
+                value: 0,
+                hand: 0,
+                source: e.into(),
+            })?;
+        Ok(Self {
+            launch,
+            apex_height_m: None,
+            apex_m: None,
+            residual: b.miss_m / scale.max(f64::MIN_POSITIVE),
+            bounce: Some(b),
+        })
+    }
 }
 
 /// Aims the throw from `from` to `to` in `t` and re-flies it to the catch height.
@@ -582,6 +740,7 @@ fn aimed<M: FlightModel>(
             .max(f64::MIN_POSITIVE);
         Ok(Aimed {
             launch,
+            bounce: None,
             apex_height_m: f.apex_height_m,
             apex_m,
             residual: ((f.flight_time_s - t).abs() / t).max(miss / scale),
@@ -625,6 +784,12 @@ impl<M: FlightModel> Juggle<M> {
             source: e.into(),
         })?;
         let (space, ideal) = (Space::new(model), Space::new(ideal));
+        let unsupported = |what| JuggleError::Unsupported {
+            pattern: siteswap.text().to_string(),
+            what,
+        };
+        // every juggler's two hands: the siteswap's hand h of juggler j is hand 2j + h
+        let hands = hands.for_jugglers(siteswap.jugglers());
         let placed = siteswap.placed_throws();
         // the lowest throw bounds the dwell (every flight at least PATTERN_MIN_FLIGHT_S)
         if let Some(v) = placed.iter().map(|p| p.value).filter(|&v| v > 0).min() {
@@ -633,7 +798,11 @@ impl<M: FlightModel> Juggle<M> {
         let mut plans = Vec::with_capacity(placed.len());
         let mut designed = std::collections::HashMap::new();
         for p in placed {
-            let from = hands.throw_point(p.hand);
+            let (hand, land_hand) = (
+                hand_index(p.juggler, p.hand),
+                hand_index(p.land_juggler, p.land_hand),
+            );
+            let from = hands.throw_point(hand);
             if p.value == 0 {
                 plans.push(ThrowPlan {
                     angle_correction_deg: 0.0,
@@ -642,11 +811,12 @@ impl<M: FlightModel> Juggle<M> {
                     apex_m: None,
                     azimuth_deg: 0.0,
                     beat: p.beat,
-                    catch_hand: p.hand,
+                    bounce: None,
+                    catch_hand: hand,
                     distance_m: 0.0,
                     flight_time_s: 0.0,
                     from_m: from,
-                    hand: p.hand,
+                    hand,
                     ideal_angle_deg: 0.0,
                     ideal_speed_m_s: 0.0,
                     label: "0".into(),
@@ -662,7 +832,7 @@ impl<M: FlightModel> Juggle<M> {
                 continue;
             }
             let f = timing.flight_time_s(p.value);
-            let to = hands.catch_point(p.land_hand);
+            let to = hands.catch_point(land_hand);
             let (dx, dz) = (to[0] - from[0], to[2] - from[2]);
             let distance = if dx < 0.0 {
                 -dx.hypot(dz)
@@ -671,17 +841,43 @@ impl<M: FlightModel> Juggle<M> {
             };
             let err = |source| JuggleError::Design {
                 value: p.value,
-                hand: p.hand,
+                hand,
                 source,
             };
-            // a launch depends only on the value and the two hands (at most 36 · 4 of
-            // them), so each is aimed once however long the pattern
-            let key = (p.value, p.hand, p.land_hand);
+            // a bounced throw: lift (the default) or force
+            let throw = siteswap.siteswap().written_throw(p);
+            let style = match throw.and_then(|t| t.modifier) {
+                Some(Modifier::Bounce { bounces, style }) => {
+                    if bounces > 1 {
+                        return Err(unsupported("throws bounced more than once"));
+                    }
+                    Some(match style {
+                        None | Some(BounceStyle::Lift) => bounce::Style::Lift,
+                        Some(BounceStyle::Force) => bounce::Style::Force,
+                        Some(_) => return Err(unsupported("hyperlift and hyperforce bounces")),
+                    })
+                }
+                _ => None,
+            };
+            // a launch depends only on the value, the two hands and the bounce (at most
+            // 36 · 4 · 3 of them), so each is aimed once however long the pattern
+            let key = (p.value, hand, land_hand, style);
             let (d, di) = match designed.get(&key) {
                 Some(&pair) => pair,
                 None => {
-                    let d = aimed(&space, from, to, f).map_err(err)?;
-                    let di = aimed(&ideal, from, to, f).map_err(err)?;
+                    let (d, di) = match style {
+                        None => (
+                            aimed(&space, from, to, f).map_err(err)?,
+                            aimed(&ideal, from, to, f).map_err(err)?,
+                        ),
+                        Some(style) => {
+                            let (yf, e) = (hands.floor_height_m, hands.restitution);
+                            let b = bounce::aim(&space, from, to, f, yf, e, style).map_err(err)?;
+                            let bi = bounce::aim(&ideal, from, to, f, yf, e, style).map_err(err)?;
+                            let scale = (from[1] - yf).max(dx.hypot(dz));
+                            (Aimed::bounced(b, scale)?, Aimed::bounced(bi, scale)?)
+                        }
+                    };
                     designed.insert(key, (d, di));
                     (d, di)
                 }
@@ -694,11 +890,12 @@ impl<M: FlightModel> Juggle<M> {
                 apex_m: d.apex_m,
                 azimuth_deg: l.azimuth_deg(),
                 beat: p.beat,
-                catch_hand: p.land_hand,
+                bounce: d.bounce,
+                catch_hand: land_hand,
                 distance_m: distance,
                 flight_time_s: f,
                 from_m: from,
-                hand: p.hand,
+                hand,
                 ideal_angle_deg: li.elevation_deg(),
                 ideal_speed_m_s: li.speed_m_s(),
                 label: siteswap.label(p),
@@ -729,7 +926,7 @@ impl<M: FlightModel> Juggle<M> {
             if !finite {
                 return Err(JuggleError::NotFinite {
                     value: p.value,
-                    hand: p.hand,
+                    hand,
                     model: space.model().name(),
                     flight_time_s: f,
                     distance_m: distance.abs(),
@@ -822,27 +1019,51 @@ impl<M: FlightModel> Juggle<M> {
         let mut segs = Vec::new();
         // flight table per plan: samples for Hermite interpolation, one per distinct
         // launch (plans of the same value and hands share it)
-        let mut made: std::collections::HashMap<(u32, u8, u8), std::sync::Arc<FlightTable>> =
+        // a bounced throw has two: to the floor, and from it to the catch
+        type Tables = (
+            std::sync::Arc<FlightTable>,
+            Option<std::sync::Arc<FlightTable>>,
+        );
+        let mut made: std::collections::HashMap<(u32, u8, u8, bool), Tables> =
             std::collections::HashMap::new();
-        let mut tables: Vec<Option<std::sync::Arc<FlightTable>>> =
-            Vec::with_capacity(self.plans.len());
+        let mut tables: Vec<Option<Tables>> = Vec::with_capacity(self.plans.len());
         for p in &self.plans {
             let Some(l) = p.launch else {
                 tables.push(None);
                 continue;
             };
-            let key = (p.value, p.hand, p.catch_hand);
+            let key = (p.value, p.hand, p.catch_hand, p.bounce.is_some());
             let table = match made.get(&key) {
                 Some(t) => t.clone(),
                 None => {
-                    let t = FlightTable::new(&self.space, &l, p.flight_time_s).map_err(|e| {
-                        JuggleError::Design {
-                            value: p.value,
-                            hand: p.hand,
-                            source: e.into(),
+                    let err = |e: FlightError| JuggleError::Design {
+                        value: p.value,
+                        hand: p.hand,
+                        source: e.into(),
+                    };
+                    let t = match &p.bounce {
+                        None => (
+                            std::sync::Arc::new(
+                                FlightTable::new(&self.space, &l, p.flight_time_s).map_err(err)?,
+                            ),
+                            None,
+                        ),
+                        Some(b) => {
+                            let l2 = Launch3::from_velocity(b.rebound_velocity_m_s).map_err(err)?;
+                            let first =
+                                FlightTable::new(&self.space, &l, b.floor_time_s).map_err(err)?;
+                            let second = FlightTable::new(
+                                &self.space,
+                                &l2,
+                                p.flight_time_s - b.floor_time_s,
+                            )
+                            .map_err(err)?;
+                            (
+                                std::sync::Arc::new(first),
+                                Some(std::sync::Arc::new(second)),
+                            )
                         }
-                    })?;
-                    let t = std::sync::Arc::new(t);
+                    };
                     made.insert(key, t.clone());
                     t
                 }
@@ -850,6 +1071,15 @@ impl<M: FlightModel> Juggle<M> {
             tables.push(Some(table));
         }
         let scoop = self.hands.scoop_depth_m;
+        // the release lead of the throws from each (beat, hand) slot
+        let mut leads: std::collections::HashMap<(u64, u8), f64> = std::collections::HashMap::new();
+        for p in placed.iter().filter(|p| p.value > 0) {
+            let lead = self.timing.release_lead_s(p.value);
+            let e = leads
+                .entry((p.beat, hand_index(p.juggler, p.hand)))
+                .or_insert(0.0);
+            *e = e.max(lead);
+        }
         for rep in 0..(reps_before + reps_after) {
             let base = first_beat + (rep * hp) as i64;
             for (i, p) in placed.iter().enumerate() {
@@ -857,11 +1087,15 @@ impl<M: FlightModel> Juggle<M> {
                     continue;
                 };
                 let beat = base + p.beat as i64;
-                let t_throw = beat as f64 * b;
+                let t_throw = beat as f64 * b - self.timing.release_lead_s(p.value);
                 if t_throw > duration_s {
                     continue;
                 }
-                let q = queues.entry((beat, p.hand)).or_default();
+                let (hand, land_hand) = (
+                    hand_index(p.juggler, p.hand),
+                    hand_index(p.land_juggler, p.land_hand),
+                );
+                let q = queues.entry((beat, hand)).or_default();
                 let ball = match q.pop_front() {
                     Some(x) => x,
                     None => {
@@ -871,32 +1105,60 @@ impl<M: FlightModel> Juggle<M> {
                 };
                 let plan = &self.plans[i];
                 let t_catch = t_throw + plan.flight_time_s;
-                segs.push(Segment {
-                    ball,
-                    start_s: t_throw,
-                    end_s: t_catch,
-                    kind: SegmentKind::Flight {
-                        from: plan.from_m,
-                        table,
-                    },
-                });
-                // caught at t_catch, held until the throw from the landing slot
+                match (&plan.bounce, table) {
+                    (Some(b), (first, Some(second))) => {
+                        let t_floor = t_throw + b.floor_time_s;
+                        segs.push(Segment {
+                            ball,
+                            start_s: t_throw,
+                            end_s: t_floor,
+                            kind: SegmentKind::Flight {
+                                from: plan.from_m,
+                                table: first,
+                            },
+                        });
+                        segs.push(Segment {
+                            ball,
+                            start_s: t_floor,
+                            end_s: t_catch,
+                            kind: SegmentKind::Flight {
+                                from: b.floor_point_m,
+                                table: second,
+                            },
+                        });
+                    }
+                    (_, (table, _)) => segs.push(Segment {
+                        ball,
+                        start_s: t_throw,
+                        end_s: t_catch,
+                        kind: SegmentKind::Flight {
+                            from: plan.from_m,
+                            table,
+                        },
+                    }),
+                }
+                // caught at t_catch, held until the throw from the landing slot (early
+                // where that throw is an early 1)
                 let land_beat = beat + p.value as i64;
-                let t_next = land_beat as f64 * b;
+                let lead = leads
+                    .get(&(land_beat.rem_euclid(hp as i64) as u64, land_hand))
+                    .copied()
+                    .unwrap_or(0.0);
+                let t_next = land_beat as f64 * b - lead;
                 if t_next > t_catch {
                     segs.push(Segment {
                         ball,
                         start_s: t_catch,
                         end_s: t_next,
                         kind: SegmentKind::Hold {
-                            from: self.hands.catch_point(p.land_hand),
-                            to: self.hands.throw_point(p.land_hand),
+                            from: self.hands.catch_point(land_hand),
+                            to: self.hands.throw_point(land_hand),
                             depth: scoop,
                         },
                     });
                 }
                 queues
-                    .entry((land_beat, p.land_hand))
+                    .entry((land_beat, land_hand))
                     .or_default()
                     .push_back(ball);
             }

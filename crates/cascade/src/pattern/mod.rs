@@ -26,7 +26,10 @@
 //! # Ok::<(), cascade::pattern::juggle::JuggleError>(())
 //! ```
 
+pub mod bounce;
+pub mod generate;
 pub mod juggle;
 pub mod report;
 pub mod scene;
 pub mod siteswap;
+pub mod transition;

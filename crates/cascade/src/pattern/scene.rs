@@ -310,6 +310,20 @@ impl<M: FlightModel> Juggle<M> {
     /// period with its schedule and margins. Fails only where the model fails to fly a
     /// planned throw again.
     pub fn scene(&self) -> Result<Scene, JuggleError> {
+        let unsupported = |what| JuggleError::Unsupported {
+            pattern: self.siteswap().text().to_string(),
+            what,
+        };
+        if self.plans().iter().any(|p| p.bounce.is_some()) {
+            return Err(unsupported("bounced throws in the viewer"));
+        }
+        if self
+            .plans()
+            .iter()
+            .any(|p| self.timing().release_lead_s(p.value) > 0.0)
+        {
+            return Err(unsupported("1s thrown early in the viewer"));
+        }
         let space = self.space();
         let timing = *self.timing();
         let b = timing.beat_s();
