@@ -9,7 +9,8 @@ The ``cascade`` Rust library for Python, a thin shell over it exactly like the
 - one call per CLI command, keywords named like its flags (``--dwell-ratio`` is
   ``dwell_ratio=``, ``--from`` is ``from_=``), returning the dict its ``--json`` prints:
   :func:`throw`, :func:`schedule`, :func:`stability`, :func:`design`, :func:`pattern`, :func:`animate`, :func:`fit`, :func:`take`,
-  :func:`siteswap` (and the :class:`Siteswap` class), :func:`lagrange`,
+  :func:`siteswap` (and the :class:`Siteswap` class), :func:`generate`,
+  :func:`transition`, :func:`lagrange`,
   :func:`montecarlo` (``shard=(i, n)``, ``client=`` for dask) and :func:`merge`,
   :func:`reproduce`, :func:`flights_file`;
 - :func:`sweep`: any call over the values of one keyword, serially or on a dask client.
@@ -38,6 +39,7 @@ from ._api import (
     design,
     flights,
     flights_file,
+    generate,
     lagrange,
     merge,
     montecarlo,
@@ -48,6 +50,7 @@ from ._api import (
     siteswap,
     stability,
     throw,
+    transition,
 )
 from ._dask import sweep
 from ._errors import (
@@ -82,6 +85,7 @@ __all__ = [
     "design",
     "flights",
     "flights_file",
+    "generate",
     "lagrange",
     "merge",
     "montecarlo",
@@ -93,4 +97,5 @@ __all__ = [
     "stability",
     "sweep",
     "throw",
+    "transition",
 ]

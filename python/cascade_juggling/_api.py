@@ -186,6 +186,25 @@ siteswap = command(
 )
 
 
+generate = command(
+    "generate",
+    "Every siteswap with given balls, largest throw and period, each once up to "
+    "rotation (ground, excited, prime, sync, multiplex, passing), found by a search "
+    "over the state graph.",
+    "dict\n    ``count`` and ``patterns`` (the siteswap texts), as ``cascade generate "
+    "--json`` prints them (at most 1000000 patterns: pass ``limit=`` beyond).",
+)
+
+transition = command(
+    "transition",
+    "The shortest throw sequences from the state one siteswap starts in to the state "
+    "another starts in, and back.",
+    "dict\n    ``into`` and ``back`` (lists of throw strings, an empty string where none "
+    "is needed), their lengths, both patterns' states and balls, as ``cascade "
+    "transition --json`` prints them.",
+)
+
+
 def _reproduce_result(code: int, out: str, args: Dict[str, Any]) -> Dict[str, Any]:
     folder = os.fspath(args["out"])
     return {"out": folder, "files": sorted(os.listdir(folder)), "message": out.strip()}
@@ -348,6 +367,11 @@ class Siteswap:
     def period(self) -> int:
         """The period as written, in beats."""
         return self._doc["period"]
+
+    @property
+    def jugglers(self) -> int:
+        """The number of jugglers (1 for a solo pattern)."""
+        return self._doc["jugglers"]
 
     @property
     def minimal_period(self) -> int:

@@ -115,7 +115,11 @@ def test_siteswap_class():
     with pytest.raises(cj.SiteswapError, match="532"):
         bad.check()
     with pytest.raises(cj.SiteswapError, match="cannot read the pattern"):
-        cj.Siteswap("5x3")
+        cj.Siteswap("5p3")  # a pass outside < | >
+    # Juggling Lab's notation: passing, mixed, repeats
+    assert (cj.Siteswap("<3p|3p><3|3>").balls, cj.Siteswap("<3p|3p><3|3>").jugglers) == (6, 2)
+    assert cj.Siteswap("41x(4x,3)").balls == 3
+    assert cj.Siteswap("(3^10)(531^2)").period == 16
     with pytest.raises(cj.SiteswapError):
         cj.Siteswap(531)  # type: ignore[arg-type]
 
@@ -198,3 +202,16 @@ def test_fit_recognizes_a_synthetic_take(tmp_path):
     bad.write_text("hello\n", encoding="utf-8")
     with pytest.raises(cj.CascadeError, match=r"bad.tsv:1: not a format"):
         cj.fit(input=bad)
+
+
+def test_generate_and_transition():
+    # the 3-ball patterns of period 3 with throws up to 5 (each as its greatest
+    # rotation), worked by hand from the permutation test
+    g = cj.generate(balls=3, max_throw=5, period="3")
+    assert sorted(g["patterns"]) == ["333", "423", "441", "504", "522", "531"]
+    assert g["count"] == 6
+    with pytest.raises(cj.ParameterError, match="max-throw"):
+        cj.generate(balls=3, max_throw=99, period="3")
+    t = cj.transition("3", "51")
+    assert (t["into"], t["back"]) == (["4"], ["2"])
+    assert cj.Siteswap("3" + t["into"][0] + "51" + t["back"][0]).valid

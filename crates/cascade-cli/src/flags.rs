@@ -8,7 +8,9 @@ use crate::{ErrorKind, UserError};
 use cascade::flight::FlightError;
 use cascade::noise::MergeError;
 use cascade::param::{Param, ParamError};
+use cascade::pattern::generate::GenerateError;
 use cascade::pattern::siteswap::{InvalidSiteswap, ParseError, PatternError};
+use cascade::pattern::transition::TransitionError;
 use std::error::Error;
 
 /// The flag that sets each parameter, where one does.
@@ -27,6 +29,9 @@ pub const FLAGS: &[(Param, &str)] = &[
     (Param::FlightTime, "--flight-time"),
     (Param::CatchDistance, "--catch-distance"),
     (Param::HandSeparation, "--hand-separation"),
+    (Param::PassingDistance, "--passing-distance"),
+    (Param::FloorHeight, "--floor-height"),
+    (Param::Restitution, "--restitution"),
     (Param::CatchOffset, "--catch-offset"),
     (Param::BallRadius, "--ball-radius"),
     (Param::SigmaTime, "--sigma-time"),
@@ -112,8 +117,16 @@ fn kind_of(e: &(dyn Error + 'static)) -> ErrorKind {
         if c.is::<ParamError>() {
             return ErrorKind::Parameter;
         }
-        if c.is::<ParseError>() || c.is::<InvalidSiteswap>() || c.is::<PatternError>() {
+        if c.is::<ParseError>()
+            || c.is::<InvalidSiteswap>()
+            || c.is::<PatternError>()
+            || c.is::<TransitionError>()
+        {
             return ErrorKind::Siteswap;
+        }
+        // every generator error is about its settings
+        if c.is::<GenerateError>() {
+            return ErrorKind::Parameter;
         }
         if let Some(
             FlightError::CatchUnreachable { .. }

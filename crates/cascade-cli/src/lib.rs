@@ -14,6 +14,7 @@ pub mod embed;
 pub mod fit;
 mod flags;
 mod flights;
+mod generate;
 mod gif;
 mod lagrange;
 pub mod model_flags;
@@ -72,6 +73,12 @@ pub(crate) enum Command {
     Siteswap(siteswap::SiteswapArgs),
     #[command(about = "A siteswap flown with real physics: launches, dwell timing, collisions")]
     Pattern(siteswap::PatternArgs),
+    #[command(
+        about = "Every siteswap with given balls, largest throw and period (ground, excited, prime, sync, multiplex, passing)"
+    )]
+    Generate(generate::GenerateArgs),
+    #[command(about = "The shortest throws from one siteswap into another, and back")]
+    Transition(generate::TransitionArgs),
     #[command(
         about = "Watch a pattern fly: one self-contained HTML viewer (2D, 3D, ladder), or a GIF"
     )]
@@ -158,6 +165,8 @@ pub fn run(cli: Cli) -> Result<u8, UserError> {
     match cli.command {
         Command::Siteswap(a) => return siteswap::run_siteswap(a),
         Command::Pattern(a) => siteswap::run_pattern(a),
+        Command::Generate(a) => generate::run_generate(a),
+        Command::Transition(a) => generate::run_transition(a),
         Command::Animate(a) => animate::run_animate(a),
         Command::Fit(a) => fit::run(a),
         Command::Take(a) => fit::run_take(a),

@@ -16,13 +16,20 @@ use std::path::PathBuf;
 /// Analyze a siteswap: validity (and why not), balls, period, states, ground state,
 /// primality and orbits.
 ///
-/// Notation: async throws 0-9, a-z (a = 10); multiplex [..]; sync pairs (a,b) with x for
-/// a crossing throw and a trailing * for the mirrored repeat; at most 20000 characters.
-/// States count the balls landing on each coming beat with the same digits, then {36},
-/// {37}, ... from 36 on. Exit code 0 for a valid pattern, 1 for a well-formed but invalid
-/// one, 2 for one that cannot be parsed.
+/// Notation (Juggling Lab's): async throws 0-9, a-z (a = 10) and {49} for any value;
+/// multiplex [..] (with / between throws: [3p/2]); sync pairs (a,b), left hand first,
+/// with x for a crossing throw and ! for a pair that takes one beat, mixed freely with
+/// async throws; R / L before an async throw for its hand; a trailing * for the repeat
+/// with hands swapped; (531^2) for a repeated subpattern; passing <a|b|...> with p (to
+/// the next juggler) or pN (to juggler N) after the value and its x; throw modifiers B
+/// (bounce; BB twice; then L, F, HL or HF), F, H (hold), T (throw a 2); at most 20000
+/// characters. Hands are 0 right, 1 left. States count the balls landing on each coming
+/// beat with the same digits, then {36}, {37}, ...: async "11100", sync "(left,right)",
+/// one per juggler in <..|..>. Exit code 0 for a valid pattern, 1 for a well-formed but
+/// invalid one, 2 for one that cannot be parsed.
 ///
-/// Examples: cascade siteswap 531; cascade siteswap '(4,2x)*' --json
+/// Examples: cascade siteswap 531; cascade siteswap '(4,2x)*' --json;
+/// cascade siteswap '<3p|3p><3|3>'; cascade siteswap '41x(4x,3)'
 #[derive(Args, Debug)]
 #[command(verbatim_doc_comment)]
 pub struct SiteswapArgs {
@@ -49,12 +56,21 @@ fn print_analysis(a: &Analysis) -> Result<(), UserError> {
                 String::new()
             }
         );
-        let kind = match (a.synchronous, a.multiplex) {
-            (true, true) => "synchronous, multiplex",
-            (true, false) => "synchronous",
-            (false, true) => "asynchronous, multiplex",
-            (false, false) => "asynchronous (vanilla)",
+        let mut kind = if a.synchronous {
+            "synchronous".to_string()
+        } else if a.vanilla && !a.multiplex {
+            "asynchronous (vanilla)".to_string()
+        } else if a.vanilla {
+            "asynchronous".to_string()
+        } else {
+            "mixed (asynchronous throws with pairs or hand specifiers)".to_string()
         };
+        if a.multiplex {
+            kind.push_str(", multiplex");
+        }
+        if a.jugglers > 1 {
+            kind.push_str(&format!(", passing between {} jugglers", a.jugglers));
+        }
         outln!("kind            {kind}");
         outln!(
             "state           {} ({}), {}",
@@ -221,9 +237,16 @@ fn print_pattern(report: &PatternReport) -> Result<(), UserError> {
         extra += &format!(", {} m above the throws", hands.catch_height_m());
     }
     let planar = hands.is_planar();
-    if !planar {
+    let jugglers = report.analysis.jugglers;
+    if !planar && jugglers == 1 {
         let z = hands.depth_offset_m();
         extra += &format!(", hands at depths {} m and {} m", z[0], z[1]);
+    }
+    if jugglers > 1 {
+        extra += &format!(
+            ", {jugglers} jugglers {} m apart facing each other (hand 2j: juggler j's right, 2j + 1 its left)",
+            hands.passing_distance_m()
+        );
     }
     outln!(
         "hands           throw points {} m apart, catches {} m further out{extra}; model {}",
@@ -334,6 +357,12 @@ pub struct JuggleFlags {
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub dwell: Option<f64>,
 
+    /// Throw 1s early, as Juggling Lab does: a 1 that the dwell leaves less than half a
+    /// beat of flight leaves D - beat/2 before its beat and flies half a beat (off: every
+    /// throw leaves on its beat, and a dwell that leaves a 1 no flight is refused).
+    #[arg(long)]
+    pub early_ones: bool,
+
     #[command(flatten)]
     pub hands: HandFlags,
 }
@@ -382,6 +411,36 @@ pub struct HandFlags {
         action = clap::ArgAction::Set
     )]
     pub depth_offset: Vec<f64>,
+
+    /// Passing patterns: the distance between two jugglers, m (in (0, 50]); several
+    /// stand on a circle of this diameter, facing its centre, juggler 1 facing +z.
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = Hands::DEFAULT_PASSING_DISTANCE_M,
+        allow_negative_numbers = true
+    )]
+    pub passing_distance: f64,
+
+    /// Bounced throws (B): the floor's height relative to the throw points, m (in
+    /// [-1000, 0)).
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = cascade::pattern::bounce::DEFAULT_FLOOR_HEIGHT_M,
+        allow_negative_numbers = true
+    )]
+    pub floor_height: f64,
+
+    /// Bounced throws: the coefficient of restitution, the vertical speed a bounce keeps
+    /// (in (0, 1]; default √0.9 = 0.9487: 90 % of the energy, as Juggling Lab).
+    #[arg(
+        long,
+        value_name = "E",
+        default_value_t = cascade::pattern::bounce::DEFAULT_RESTITUTION,
+        allow_negative_numbers = true
+    )]
+    pub restitution: f64,
 }
 
 impl JuggleFlags {
@@ -392,7 +451,7 @@ impl JuggleFlags {
             (None, Some(d)) => Dwell::Seconds(d),
             (None, None) => Dwell::Seconds(0.0),
         };
-        let timing = Timing::new(self.beat, dwell)?;
+        let timing = Timing::new(self.beat, dwell)?.with_early_ones(self.early_ones);
         Ok((timing, self.hands.hands()?))
     }
 }
@@ -421,6 +480,9 @@ impl HandFlags {
             .catch_offset_m(self.catch_offset)
             .catch_height_m(self.catch_height)
             .depth_offset_m(depth)
+            .passing_distance_m(self.passing_distance)
+            .floor_height_m(self.floor_height)
+            .restitution(self.restitution)
             .build()?;
         Ok(hands)
     }

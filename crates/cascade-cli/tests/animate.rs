@@ -145,7 +145,7 @@ fn bad_input_exits_2_and_writes_nothing() {
             "'54' is not a valid pattern",
         ),
         (
-            vec!["animate", "5x1", "--out", o],
+            vec!["animate", "5p1", "--out", o],
             "cannot read the pattern",
         ),
         // the 1 of 531 would fly 0.25 - 0.45 s

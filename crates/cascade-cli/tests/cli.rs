@@ -794,7 +794,8 @@ fn siteswap_exit_codes_and_json() {
             v["reason"]
         );
     }
-    for p in ["3)", "[43", "5#", "(4,4)3"] {
+    // ("(4,4)3" reads since Juggling Lab's mixed notation: 11/3 is no number of balls)
+    for p in ["3)", "[43", "5#", "(4,4", "3p"] {
         let out = cascade(&["siteswap", p]);
         assert_eq!(out.status.code(), Some(2), "{p}");
         assert!(stderr(&out).contains("cannot read the pattern"), "{p}");

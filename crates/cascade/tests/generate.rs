@@ -195,6 +195,58 @@ fn prime_patterns_with_an_open_period() {
     }
 }
 
+/// The simple cycles of the vanilla state graph (b balls among h heights), each counted
+/// once from its least state: an independent count of the prime patterns.
+fn simple_cycles(b: u32, h: u32) -> u64 {
+    let states: Vec<u64> = (0u64..1 << h).filter(|s| s.count_ones() == b).collect();
+    let next = |s: u64| -> Vec<u64> {
+        if s & 1 == 0 {
+            return vec![s >> 1];
+        }
+        (1..=h)
+            .filter(|t| (s >> 1) & (1 << (t - 1)) == 0)
+            .map(|t| (s >> 1) | (1 << (t - 1)))
+            .collect()
+    };
+    let mut total = 0;
+    for &start in &states {
+        let mut stack = vec![(start, next(start), vec![start])];
+        while let Some((_, todo, seen)) = stack.last_mut() {
+            let Some(n) = todo.pop() else {
+                stack.pop();
+                continue;
+            };
+            if n < start {
+                continue;
+            }
+            if n == start {
+                total += 1;
+                continue;
+            }
+            if seen.contains(&n) {
+                continue;
+            }
+            let mut seen = seen.clone();
+            seen.push(n);
+            stack.push((n, next(n), seen));
+        }
+    }
+    total
+}
+
+/// All prime patterns, the period left open, against the simple cycles of the state
+/// graph counted independently: 337 for 5 balls with throws up to 7, and the same for 2
+/// (balls and holes trade places); and more sizes.
+#[test]
+fn prime_counts_equal_the_simple_cycles() {
+    for (b, h) in [(5u32, 7u32), (2, 7), (3, 7), (4, 7), (2, 6), (1, 6)] {
+        let want = simple_cycles(b, h);
+        let got = generate(&GenerateSpec::new(b, h).prime(true), true, None).unwrap();
+        assert_eq!(got.count, want, "b={b} h={h}");
+    }
+    assert_eq!(simple_cycles(5, 7), 337);
+}
+
 /// Ranges, filters, the limit, multiplex, synchronous and passing patterns: what is
 /// listed is valid, has the balls asked for and obeys the filters.
 #[test]

@@ -1,0 +1,272 @@
+//! `cascade generate` (the pattern generator) and `cascade transition` (the shortest
+//! throws between two patterns): flags into `pattern::generate` and
+//! `pattern::transition`, and their printing.
+
+use crate::outln;
+use crate::UserError;
+use cascade::pattern::generate::{self, GenerateSpec, Ground};
+use cascade::pattern::transition::{self, Transition};
+use clap::Args;
+use std::io::{IsTerminal, Write};
+use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+/// List every siteswap with B balls, throws up to H and period P (or P1-P2), found by
+/// a search over the state graph, each pattern once up to rotation (written as its
+/// greatest rotation: 531, not 315), repetitions such as 333333 included.
+///
+/// --prime keeps the patterns that visit no state twice (then --period may be left out:
+/// no prime pattern is longer than the number of states); --ground keeps those through
+/// the ground state (the balls landing as early as possible), --excited the others.
+/// --sync lists synchronous patterns ((4,2x)... with even periods), --multiplex K lets a
+/// hand throw up to K balls at once, --jugglers J lists passing patterns (<3p|3p>...).
+/// --include and --exclude are regular expressions over the pattern's text (each may be
+/// given several times: all includes must match, no exclude may). Patterns are printed
+/// as they are found, one per line; --count prints only their number, --json one object
+/// {"count": N, "patterns": [...]} (at most 1000000 patterns: use --limit or --count
+/// beyond). A search has at most 2000000 states.
+///
+/// Examples: cascade generate --balls 3 --max-throw 5 --period 3;
+/// cascade generate --balls 5 --max-throw 7 --prime --count;
+/// cascade generate --balls 6 --max-throw 4 --period 2 --jugglers 2
+#[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
+pub struct GenerateArgs {
+    /// Balls, over all jugglers (0 to 1000).
+    #[arg(long, value_name = "B")]
+    pub balls: u32,
+
+    /// Largest throw value, beats (1 to 35; 2 to 35 with --sync).
+    #[arg(long, value_name = "H")]
+    pub max_throw: u32,
+
+    /// Period in beats, or a range P1-P2 (1 to 1000000; a synchronous pair is 2 beats).
+    /// Required unless --prime.
+    #[arg(long, value_name = "P|P1-P2", value_parser = parse_period)]
+    pub period: Option<(u64, u64)>,
+
+    /// Only patterns through the ground state.
+    #[arg(long, conflicts_with = "excited")]
+    pub ground: bool,
+
+    /// Only patterns that never pass through the ground state.
+    #[arg(long)]
+    pub excited: bool,
+
+    /// Only prime patterns (no state visited twice within the period).
+    #[arg(long)]
+    pub prime: bool,
+
+    /// Synchronous patterns: both hands throw together, even values, 'x' to cross.
+    #[arg(long)]
+    pub sync: bool,
+
+    /// Most balls one hand throws at once (1 to 7; 1 = no multiplex).
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    pub multiplex: u32,
+
+    /// Jugglers (1 to 8); with more than 1, passing patterns in <..|..>.
+    #[arg(long, value_name = "J", default_value_t = 1)]
+    pub jugglers: u32,
+
+    /// Keep only patterns matching this regular expression (repeatable).
+    #[arg(long, value_name = "REGEX")]
+    pub include: Vec<String>,
+
+    /// Drop patterns matching this regular expression (repeatable).
+    #[arg(long, value_name = "REGEX")]
+    pub exclude: Vec<String>,
+
+    /// List every rotation of each pattern (531, 315 and 153).
+    #[arg(long)]
+    pub rotations: bool,
+
+    /// Print only the number of patterns.
+    #[arg(long, conflicts_with = "json")]
+    pub count: bool,
+
+    /// Stop after N patterns.
+    #[arg(long, value_name = "N")]
+    pub limit: Option<u64>,
+
+    /// Print one JSON object: {"count": N, "patterns": [...]}.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// "5" or "3-7".
+fn parse_period(s: &str) -> Result<(u64, u64), String> {
+    let num = |t: &str| {
+        t.trim().parse::<u64>().map_err(|_| {
+            format!("'{s}' is not a period: write P or P1-P2 (whole beats, 1 to 1000000)")
+        })
+    };
+    match s.split_once('-') {
+        Some((a, b)) => Ok((num(a)?, num(b)?)),
+        None => num(s).map(|p| (p, p)),
+    }
+}
+
+/// The library's spec from the flags.
+pub fn spec(a: &GenerateArgs) -> GenerateSpec {
+    let mut spec = GenerateSpec::new(a.balls, a.max_throw)
+        .prime(a.prime)
+        .sync(a.sync)
+        .multiplex(a.multiplex)
+        .jugglers(a.jugglers)
+        .rotations(a.rotations)
+        .ground(if a.ground {
+            Ground::Ground
+        } else if a.excited {
+            Ground::Excited
+        } else {
+            Ground::Any
+        });
+    if let Some((lo, hi)) = a.period {
+        spec = spec.period(lo, hi);
+    }
+    if let Some(n) = a.limit {
+        spec = spec.limit(n);
+    }
+    spec.include = a.include.clone();
+    spec.exclude = a.exclude.clone();
+    spec
+}
+
+/// Runs `work` with a count of the patterns found so far on stderr (only on a
+/// terminal), for a search that prints nothing until it ends.
+fn with_progress<T>(work: impl FnOnce(&AtomicU64) -> T) -> T {
+    let found = AtomicU64::new(0);
+    let stop = AtomicBool::new(false);
+    let show = std::io::stderr().is_terminal();
+    std::thread::scope(|s| {
+        if show {
+            s.spawn(|| {
+                let t0 = std::time::Instant::now();
+                while !stop.load(Ordering::Relaxed) {
+                    std::thread::sleep(std::time::Duration::from_millis(200));
+                    let n = found.load(Ordering::Relaxed);
+                    eprint!(
+                        "\rsearching: {n} patterns found, {:.0} s ",
+                        t0.elapsed().as_secs_f64()
+                    );
+                    let _ = std::io::stderr().flush();
+                }
+                eprint!("\r{:width$}\r", "", width = 60);
+            });
+        }
+        let r = work(&found);
+        stop.store(true, Ordering::Relaxed);
+        r
+    })
+}
+
+pub fn run_generate(a: GenerateArgs) -> Result<(), UserError> {
+    let spec = spec(&a);
+    if a.count || a.json {
+        let found = with_progress(|found| generate::generate(&spec, a.count, Some(found)))?;
+        if a.json {
+            outln!("{}", serde_json::to_string_pretty(&found)?);
+        } else {
+            outln!("{}", found.count);
+        }
+        return Ok(());
+    }
+    // stream: each pattern as it is found (a closed pipe ends the search quietly)
+    let mut failed = None;
+    generate::generate_each(&spec, |p| match crate::output::emit(format_args!("{p}")) {
+        Ok(()) => ControlFlow::Continue(()),
+        Err(e) => {
+            failed = Some(e);
+            ControlFlow::Break(())
+        }
+    })?;
+    match failed {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+/// The shortest throw sequences from the state FROM starts in (as written) to the one
+/// TO starts in, and back: one period of FROM, the way in, one period of TO and the way
+/// back, written in a row, form a valid siteswap. An empty way means none is needed.
+/// --all lists every shortest way (at most 10000 each), else the lowest. Both patterns
+/// must have the same balls and be vanilla asynchronous solo patterns (multiplexes
+/// allowed; a transition only multiplexes where a pattern does).
+///
+/// Examples: cascade transition 3 51; cascade transition 531 b97531 --all --json
+#[derive(Args, Debug)]
+#[command(verbatim_doc_comment)]
+pub struct TransitionArgs {
+    /// The pattern to leave.
+    #[arg(value_name = "FROM", allow_hyphen_values = true)]
+    pub from: String,
+
+    /// The pattern to enter.
+    #[arg(value_name = "TO", allow_hyphen_values = true)]
+    pub to: String,
+
+    /// Every shortest way, not only the lowest.
+    #[arg(long)]
+    pub all: bool,
+
+    /// Print one JSON object (into, back: lists of throw strings).
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn way(w: &str) -> &str {
+    if w.is_empty() {
+        "(none needed)"
+    } else {
+        w
+    }
+}
+
+pub fn run_transition(a: TransitionArgs) -> Result<(), UserError> {
+    let t: Transition = transition::transition(&a.from, &a.to, a.all)?;
+    if a.json {
+        outln!("{}", serde_json::to_string_pretty(&t)?);
+        return Ok(());
+    }
+    let plural = |n: u64| if n == 1 { "" } else { "s" };
+    outln!(
+        "from            {} (starts in state {})",
+        t.from,
+        t.from_state
+    );
+    outln!("to              {} (starts in state {})", t.to, t.to_state);
+    for w in &t.into {
+        outln!(
+            "into            {:<16} {} throw{}",
+            way(w),
+            t.into_beats,
+            plural(t.into_beats)
+        );
+    }
+    for w in &t.back {
+        outln!(
+            "back            {:<16} {} throw{}",
+            way(w),
+            t.back_beats,
+            plural(t.back_beats)
+        );
+    }
+    if let (Some(i), Some(b)) = (t.into.first(), t.back.first()) {
+        outln!(
+            "in a row        {}{}{}{} ({} balls)",
+            t.from,
+            i,
+            t.to,
+            b,
+            t.balls
+        );
+    }
+    if t.truncated {
+        outln!(
+            "(more than {} ways: the lists stop there)",
+            transition::MAX_LISTED
+        );
+    }
+    Ok(())
+}
