@@ -55,7 +55,7 @@ def test_kinds_of_errors():
     with pytest.raises(cj.SiteswapError, match="not a valid pattern"):
         cj.pattern("532", beat=0.25, dwell_ratio=0.4)
     with pytest.raises(cj.SiteswapError, match="cannot read the pattern"):
-        cj.pattern("5x3", beat=0.25, dwell_ratio=0.4)
+        cj.pattern("5p3", beat=0.25, dwell_ratio=0.4)  # a pass outside < | >
     kw = dict(pattern="3", beat=0.25, dwell_ratio=0.4, sigma_time=0.01, trials=20, throws=20)
     a = cj.montecarlo(**kw, seed=1, shard=(0, 2))
     b = cj.montecarlo(**kw, seed=2, shard=(1, 2))

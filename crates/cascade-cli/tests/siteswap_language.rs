@@ -256,6 +256,28 @@ fn passing_and_bounces_fly() {
     let b = &v["throws"][0]["bounce"];
     assert_eq!(b["floor_point_m"][1], -1.0);
     assert!(b["miss_m"].as_f64().unwrap() < 1e-9);
+    // the viewer draws one juggler and one arc per throw: it says so
+    for p in ["<3p|3p><3|3>", "3B"] {
+        let dir = common::tmpdir("animate-refuses");
+        let o = dir.join("x.html");
+        let out = cascade(&[
+            "animate",
+            p,
+            "--beat",
+            "0.3",
+            "--dwell-ratio",
+            "0.4",
+            "--out",
+            o.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{p}");
+        assert!(
+            stderr(&out).contains("in the viewer are not supported yet"),
+            "{p}: {}",
+            stderr(&out)
+        );
+        assert!(!o.exists());
+    }
     let out = cascade(&["pattern", "3BB", "--beat", "0.3", "--dwell-ratio", "0.4"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(

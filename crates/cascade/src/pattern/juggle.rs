@@ -102,14 +102,15 @@ pub enum JuggleError {
         /// Distance, m.
         distance_m: f64,
     },
-    /// A pattern the physics does not fly yet (its notation is read and analysed).
+    /// A pattern the physics does not fly (or the viewer draw) yet; its notation is read
+    /// and analysed.
     #[error(
-        "{pattern}: {what} are not flown yet (the notation is analysed by `cascade siteswap`)"
+        "{pattern}: {what} are not supported yet (the notation is analysed by `cascade siteswap`)"
     )]
     Unsupported {
         /// The pattern.
         pattern: String,
-        /// What it has that is not flown ("passes between jugglers", "bounced throws").
+        /// What it has ("throws bounced more than once", "bounced throws in the viewer").
         what: &'static str,
     },
     /// A report's periods and sample step ask for more than

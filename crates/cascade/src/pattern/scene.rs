@@ -317,6 +317,10 @@ impl<M: FlightModel> Juggle<M> {
         if self.plans().iter().any(|p| p.bounce.is_some()) {
             return Err(unsupported("bounced throws in the viewer"));
         }
+        // the side view and the ladder draw one juggler's two hands
+        if self.siteswap().jugglers() > 1 {
+            return Err(unsupported("passing patterns in the viewer"));
+        }
         if self
             .plans()
             .iter()
