@@ -47,6 +47,8 @@ class Siteswap:
     @property
     def period(self) -> int: ...
     @property
+    def jugglers(self) -> int: ...
+    @property
     def minimal_period(self) -> int: ...
     @property
     def states(self) -> List[str]: ...
@@ -262,6 +264,29 @@ def take(
 ) -> str: ...
 def siteswap(
     pattern: str,
+) -> Dict[str, Any]: ...
+def generate(
+    *,
+    balls: int,
+    max_throw: int,
+    period: Optional[str] = ...,
+    ground: bool = ...,
+    excited: bool = ...,
+    prime: bool = ...,
+    sync: bool = ...,
+    multiplex: int = ...,
+    jugglers: int = ...,
+    include: Optional[Sequence[str]] = ...,
+    exclude: Optional[Sequence[str]] = ...,
+    rotations: bool = ...,
+    count: bool = ...,
+    limit: Optional[int] = ...,
+) -> Dict[str, Any]: ...
+def transition(
+    from_: str,
+    to: str,
+    *,
+    all: bool = ...,
 ) -> Dict[str, Any]: ...
 def reproduce(
     *,

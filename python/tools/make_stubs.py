@@ -66,6 +66,8 @@ class Siteswap:
     @property
     def period(self) -> int: ...
     @property
+    def jugglers(self) -> int: ...
+    @property
     def minimal_period(self) -> int: ...
     @property
     def states(self) -> List[str]: ...
@@ -144,6 +146,8 @@ GENERATED = [
     ("fit", "Dict[str, Any]"),
     ("take", "str"),
     ("siteswap", "Dict[str, Any]"),
+    ("generate", "Dict[str, Any]"),
+    ("transition", "Dict[str, Any]"),
     ("reproduce", "Dict[str, Any]"),
     ("flights_file", "str"),
     ("positions", "Positions"),
