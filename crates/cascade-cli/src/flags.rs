@@ -30,6 +30,8 @@ pub const FLAGS: &[(Param, &str)] = &[
     (Param::CatchDistance, "--catch-distance"),
     (Param::HandSeparation, "--hand-separation"),
     (Param::PassingDistance, "--passing-distance"),
+    (Param::JugglerPosition, "--juggler-at"),
+    (Param::JugglerFacing, "--juggler-at"),
     (Param::FloorHeight, "--floor-height"),
     (Param::Restitution, "--restitution"),
     (Param::CatchOffset, "--catch-offset"),

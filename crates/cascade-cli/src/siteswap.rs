@@ -7,7 +7,7 @@ use crate::outln;
 use crate::output::{check_write, sig, AtomicFile};
 use crate::UserError;
 use cascade::param::Param;
-use cascade::pattern::juggle::{Dwell, Hands, Juggle, JuggleError, Timing};
+use cascade::pattern::juggle::{Dwell, Hands, Juggle, JuggleError, JugglerPlace, Timing};
 use cascade::pattern::report::{self, PatternReport};
 use cascade::pattern::siteswap::{analyze, Analysis, PatternError, ValidSiteswap};
 use clap::Args;
@@ -243,10 +243,18 @@ fn print_pattern(report: &PatternReport) -> Result<(), UserError> {
         extra += &format!(", hands at depths {} m and {} m", z[0], z[1]);
     }
     if jugglers > 1 {
-        extra += &format!(
-            ", {jugglers} jugglers {} m apart facing each other (hand 2j: juggler j's right, 2j + 1 its left)",
-            hands.passing_distance_m()
-        );
+        let places = hands.jugglers_at();
+        let at = if places.is_empty() {
+            format!("{} m apart facing each other", hands.passing_distance_m())
+        } else {
+            let each: Vec<String> = places
+                .iter()
+                .map(|p| format!("({}, {}) m facing {}°", p.x_m, p.z_m, p.facing_deg))
+                .collect();
+            format!("at {}", each.join(", "))
+        };
+        extra +=
+            &format!(", {jugglers} jugglers {at} (hand 2j: juggler j's right, 2j + 1 its left)");
     }
     outln!(
         "hands           throw points {} m apart, catches {} m further out{extra}; model {}",
@@ -422,6 +430,12 @@ pub struct HandFlags {
     )]
     pub passing_distance: f64,
 
+    /// Passing patterns: where juggler 1, 2, ... stands and faces, one X,Z,FACING per
+    /// juggler in order (m, m, degrees from +x toward +z: 90 faces +z, the viewer);
+    /// instead of the circle of --passing-distance.
+    #[arg(long, value_name = "X,Z,FACING", value_parser = parse_place, allow_negative_numbers = true)]
+    pub juggler_at: Vec<JugglerPlace>,
+
     /// Bounced throws (B): the floor's height relative to the throw points, m (in
     /// [-1000, 0)).
     #[arg(
@@ -456,6 +470,25 @@ impl JuggleFlags {
     }
 }
 
+/// "X,Z,FACING" (m, m, degrees).
+fn parse_place(s: &str) -> Result<JugglerPlace, String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("'{s}' is not X,Z,FACING (three numbers: m, m, degrees)"))?;
+    match v[..] {
+        [x_m, z_m, facing_deg] => Ok(JugglerPlace {
+            facing_deg,
+            x_m,
+            z_m,
+        }),
+        _ => Err(format!(
+            "'{s}' is not X,Z,FACING (three numbers: m, m, degrees)"
+        )),
+    }
+}
+
 impl HandFlags {
     /// Hand 0's and hand 1's depths.
     pub fn depths(&self) -> Result<[f64; 2], UserError> {
@@ -483,6 +516,7 @@ impl HandFlags {
             .passing_distance_m(self.passing_distance)
             .floor_height_m(self.floor_height)
             .restitution(self.restitution)
+            .jugglers_at(self.juggler_at.clone())
             .build()?;
         Ok(hands)
     }

@@ -228,6 +228,10 @@ params! {
     /// Distance between two passing jugglers (the diameter of the circle several stand
     /// on, facing its centre).
     PassingDistance => "passing distance", "m", Range::new(0.0, false, 50.0, true);
+    /// A passing juggler's position (x or z), set by hand.
+    JugglerPosition => "juggler position", "m", Range::new(-1e3, true, 1e3, true);
+    /// The direction a passing juggler faces, from +x toward +z.
+    JugglerFacing => "juggler facing", "degrees", Range::new(-360.0, true, 360.0, true);
     /// Height of the floor bounced throws meet, relative to the throw points.
     FloorHeight => "floor height", "m", Range::new(-1e3, true, 0.0, false);
     /// Coefficient of restitution of a bounce: the vertical speed kept.

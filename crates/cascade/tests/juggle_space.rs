@@ -90,6 +90,7 @@ fn hands_are_points_in_space() {
             "depth_offset_m",
             "floor_height_m",
             "hands",
+            "jugglers_at",
             "passing_distance_m",
             "restitution",
             "scoop_depth_m",
@@ -671,7 +672,7 @@ fn plans_refly_in_space() {
 /// point within 1e-9 m (the aim's own acceptance, re-checked here by flying it).
 #[test]
 fn passing_patterns_fly_between_jugglers() {
-    let hands = Hands::default().for_jugglers(2);
+    let hands = Hands::default().for_jugglers(2).unwrap();
     let pts: Vec<(Vec3, Vec3, u32)> = hands
         .hands()
         .iter()
@@ -719,6 +720,60 @@ fn passing_patterns_fly_between_jugglers() {
     assert_eq!(
         pairs,
         [("3p", 0, 3), ("3p", 2, 1), ("3", 1, 0), ("3", 3, 2)]
+    );
+    // places chosen by hand: juggler 0 at x = 1 facing +x (its right hand, forward ×
+    // up, toward +z), juggler 1 at x = 4 facing -x (its right toward -z); the passes
+    // fly 3 m along x
+    use cascade::pattern::juggle::JugglerPlace;
+    let places = vec![
+        JugglerPlace {
+            x_m: 1.0,
+            z_m: 0.0,
+            facing_deg: 0.0,
+        },
+        JugglerPlace {
+            x_m: 4.0,
+            z_m: 0.0,
+            facing_deg: 180.0,
+        },
+    ];
+    let h = Hands::builder()
+        .jugglers_at(places.clone())
+        .build()
+        .unwrap();
+    let placed = h.for_jugglers(2).unwrap();
+    let t: Vec<Vec3> = placed.hands().iter().map(|h| h.throw_m).collect();
+    let want = [
+        [1.0, 0.0, 0.15],
+        [1.0, 0.0, -0.15],
+        [4.0, 0.0, -0.15],
+        [4.0, 0.0, 0.15],
+    ];
+    for (got, want) in t.iter().zip(want) {
+        assert!(close(*got, want), "{got:?} vs {want:?}");
+    }
+    let j2 = juggle("<3p|3p><3|3>", 0.3, 0.5, h, model);
+    let pass = &j2.plans()[0];
+    assert!(
+        (pass.distance_m.abs() - 3.0).abs() < 0.11,
+        "{}",
+        pass.distance_m
+    );
+    // one place for two jugglers is refused with both numbers
+    let one = Hands::builder()
+        .jugglers_at(places[..1].to_vec())
+        .build()
+        .unwrap();
+    let e = Juggle::new(
+        ValidSiteswap::parse("<3p|3p>").unwrap(),
+        Timing::new(0.3, Dwell::Ratio(0.5)).unwrap(),
+        one,
+        ideal(),
+    )
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "the pattern has 2 jugglers but 1 places are given (one per juggler, in order)"
     );
     // every ball of both jugglers is simulated and checked for collisions together
     let r = j.report().run().unwrap();
@@ -810,4 +865,23 @@ fn bounced_throws_land_in_the_hand() {
         err.contains("the floor must be below the throw and catch points"),
         "{err}"
     );
+}
+
+/// The Monte Carlo of a passing pattern (issue 16): without noise nothing drops; with
+/// azimuth noise on every throw (5°, 5 cm reach) a 2.5 m pass misses the reach with
+/// p = 2Φ(-φ/σ), φ = 2·asin(r / 2R) ≈ 1.15°, about 0.82 per pass, so nearly every trial
+/// ends by reach within its first throws; the run is the same for the same seed.
+#[test]
+fn passing_patterns_run_in_the_monte_carlo() {
+    let j = juggle("<3p|3p><3|3>", 0.3, 0.5, Hands::default(), ideal());
+    let criteria = points().with_reach_radius_m(0.05).unwrap();
+    let t = mc(&j, Noise::default(), criteria, 20, 5).run_trials(0..200, None);
+    assert_eq!(t.failed(), 0);
+    let noise = Noise::default().with_sigma_azimuth_deg(5.0).unwrap();
+    let a = mc(&j, noise, criteria, 20, 5).run_trials(0..2000, None);
+    let b = mc(&j, noise, criteria, 20, 5).run_trials(0..2000, None);
+    assert_eq!(a.failed(), b.failed());
+    assert_eq!(a.by_cause[Cause::Reach], a.failed());
+    // P(a trial survives its first two passes) = 0.18² ≈ 3 %: at most a few % survive
+    assert!(a.failed() > 1900, "{}", a.failed());
 }

@@ -113,6 +113,14 @@ pub enum JuggleError {
         /// What it has ("throws bounced more than once", "bounced throws in the viewer").
         what: &'static str,
     },
+    /// The places set for the jugglers do not match the pattern's jugglers.
+    #[error("the pattern has {jugglers} jugglers but {given} places are given (one per juggler, in order)")]
+    JugglerPlaces {
+        /// Places given.
+        given: usize,
+        /// Jugglers in the pattern.
+        jugglers: u32,
+    },
     /// A report's periods and sample step ask for more than
     /// [`MAX_SAMPLES`](super::report::MAX_SAMPLES) samples (times × balls).
     #[error("{periods} periods sampled every {sample_step_s} s make more than 10 000 000 ball positions")]
@@ -255,6 +263,19 @@ impl Timing {
     }
 }
 
+/// Where a juggler of a passing pattern stands (on the floor plane y = 0 of the throw
+/// points) and the direction it faces, from +x toward +z (90°: facing +z, the viewer).
+/// Fields are in alphabetical order, the order of the JSON keys.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct JugglerPlace {
+    /// Facing, degrees from +x toward +z.
+    pub facing_deg: f64,
+    /// x of the point between its throw points, m.
+    pub x_m: f64,
+    /// z of that point, m.
+    pub z_m: f64,
+}
+
 /// One hand in space: where it throws from, where it catches, and whose hand it is.
 /// Fields are in alphabetical order, the order of the JSON keys.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -278,6 +299,7 @@ pub struct Hands {
     depth_offset_m: [f64; 2],
     floor_height_m: f64,
     hands: Vec<Hand>,
+    jugglers_at: Vec<JugglerPlace>,
     passing_distance_m: f64,
     restitution: f64,
     scoop_depth_m: f64,
@@ -353,24 +375,37 @@ impl Hands {
     /// on a circle of diameter [`Hands::passing_distance_m`], facing its centre; juggler
     /// 0 where one juggler stands, facing +z (the viewer), so two face each other
     /// across the distance along z. One juggler: these hands.
-    pub fn for_jugglers(&self, jugglers: u32) -> Hands {
+    ///
+    /// With places set ([`HandsBuilder::jugglers_at`]) juggler j stands where the j-th
+    /// says, facing its direction; there must be one per juggler.
+    pub fn for_jugglers(&self, jugglers: u32) -> Result<Hands, JuggleError> {
         let one = &self.hands;
-        if jugglers <= 1 || one.len() != 2 {
-            return self.clone();
+        let given = self.jugglers_at.len();
+        if given > 0 && given != jugglers as usize {
+            return Err(JuggleError::JugglerPlaces { given, jugglers });
+        }
+        if (jugglers <= 1 && given == 0) || one.len() != 2 {
+            return Ok(self.clone());
         }
         let r = 0.5 * self.passing_distance_m;
         let mut hands = Vec::with_capacity(2 * jugglers as usize);
         for j in 0..jugglers {
-            // juggler j at angle θ on the circle around (0, 0, r), facing the centre:
-            // forward f = (sin θ, 0, cos θ), its right (f × up) = (-cos θ, 0, sin θ)
-            let th = std::f64::consts::TAU * j as f64 / jugglers as f64;
-            let (s, c) = th.sin_cos();
-            let at = [-r * s, 0.0, r - r * c];
-            // a point of the one-juggler layout (its +x toward the left hand, +z forward)
-            // placed for juggler j: at + x·left + z·forward, left = (cos θ, 0, -sin θ)
+            // where juggler j stands and its forward direction (cos a, 0, sin a): by
+            // default at angle θ on the circle around (0, 0, r), facing the centre
+            let (at, (sa, ca)) = match self.jugglers_at.get(j as usize) {
+                Some(p) => ([p.x_m, 0.0, p.z_m], p.facing_deg.to_radians().sin_cos()),
+                None => {
+                    let th = std::f64::consts::TAU * j as f64 / jugglers as f64;
+                    let (s, c) = th.sin_cos();
+                    ([-r * s, 0.0, r - r * c], (c, s))
+                }
+            };
+            // a point of the one-juggler layout (its +x toward the left hand, +z
+            // forward) placed for juggler j: at + x·left + z·forward, with forward
+            // (cos a, 0, sin a) and left (sin a, 0, -cos a) (its right is forward × up)
             let place = |p: Vec3| -> Vec3 {
                 let (x, y, z) = (p[0], p[1], p[2]);
-                [at[0] + x * c + z * s, y, at[2] - x * s + z * c]
+                [at[0] + x * sa + z * ca, y, at[2] - x * ca + z * sa]
             };
             for h in one {
                 hands.push(Hand {
@@ -380,10 +415,15 @@ impl Hands {
                 });
             }
         }
-        Hands {
+        Ok(Hands {
             hands,
             ..self.clone()
-        }
+        })
+    }
+
+    /// The places set for the jugglers of a passing pattern (empty: the circle).
+    pub fn jugglers_at(&self) -> &[JugglerPlace] {
+        &self.jugglers_at
     }
 
     /// Every hand, in the siteswap's order.
@@ -410,7 +450,7 @@ impl Hands {
 }
 
 /// Builds [`Hands`]; values are checked by [`HandsBuilder::build`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 #[must_use]
 pub struct HandsBuilder {
     separation_m: f64,
@@ -421,6 +461,7 @@ pub struct HandsBuilder {
     passing_distance_m: f64,
     floor_height_m: f64,
     restitution: f64,
+    jugglers_at: Vec<JugglerPlace>,
 }
 
 impl Default for HandsBuilder {
@@ -434,6 +475,7 @@ impl Default for HandsBuilder {
             passing_distance_m: Hands::DEFAULT_PASSING_DISTANCE_M,
             floor_height_m: super::bounce::DEFAULT_FLOOR_HEIGHT_M,
             restitution: super::bounce::DEFAULT_RESTITUTION,
+            jugglers_at: Vec::new(),
         }
     }
 }
@@ -491,6 +533,13 @@ impl HandsBuilder {
         self
     }
 
+    /// Where each juggler of a passing pattern stands and faces, in order (default,
+    /// empty: a circle of the passing distance, facing its centre).
+    pub fn jugglers_at(mut self, places: Vec<JugglerPlace>) -> Self {
+        self.jugglers_at = places;
+        self
+    }
+
     /// The hands, or the first value out of range ([`Param::HandSeparation`],
     /// [`Param::CatchOffset`], [`Param::CatchHeight`], [`Param::DepthOffset`],
     /// [`Param::ScoopDepth`]).
@@ -505,6 +554,11 @@ impl HandsBuilder {
         Param::PassingDistance.check(self.passing_distance_m)?;
         Param::FloorHeight.check(self.floor_height_m)?;
         Param::Restitution.check(self.restitution)?;
+        for p in &self.jugglers_at {
+            Param::JugglerPosition.check(p.x_m)?;
+            Param::JugglerPosition.check(p.z_m)?;
+            Param::JugglerFacing.check(p.facing_deg)?;
+        }
         Ok(self.layout())
     }
 
@@ -524,6 +578,7 @@ impl HandsBuilder {
             depth_offset_m: depth,
             hands: vec![hand(-w, -w - c, depth[0]), hand(w, w + c, depth[1])],
             floor_height_m: self.floor_height_m,
+            jugglers_at: self.jugglers_at.clone(),
             passing_distance_m: self.passing_distance_m,
             restitution: self.restitution,
             scoop_depth_m: self.scoop_depth_m,
@@ -790,7 +845,7 @@ impl<M: FlightModel> Juggle<M> {
             what,
         };
         // every juggler's two hands: the siteswap's hand h of juggler j is hand 2j + h
-        let hands = hands.for_jugglers(siteswap.jugglers());
+        let hands = hands.for_jugglers(siteswap.jugglers())?;
         let placed = siteswap.placed_throws();
         // the lowest throw bounds the dwell (every flight at least PATTERN_MIN_FLIGHT_S)
         if let Some(v) = placed.iter().map(|p| p.value).filter(|&v| v > 0).min() {
