@@ -40,7 +40,7 @@ pub struct GenerateArgs {
     #[arg(long, value_name = "H")]
     pub max_throw: u32,
 
-    /// Period in beats, or a range P1-P2 (1 to 1000000; a synchronous pair is 2 beats).
+    /// Period in beats, or a range P1-P2 (1 to 4096; a synchronous pair is 2 beats).
     /// Required unless --prime.
     #[arg(long, value_name = "P|P1-P2", value_parser = parse_period)]
     pub period: Option<(u64, u64)>,
@@ -98,7 +98,7 @@ pub struct GenerateArgs {
 fn parse_period(s: &str) -> Result<(u64, u64), String> {
     let num = |t: &str| {
         t.trim().parse::<u64>().map_err(|_| {
-            format!("'{s}' is not a period: write P or P1-P2 (whole beats, 1 to 1000000)")
+            format!("'{s}' is not a period: write P or P1-P2 (whole beats, 1 to 4096)")
         })
     };
     match s.split_once('-') {

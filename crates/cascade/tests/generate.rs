@@ -336,6 +336,19 @@ fn bad_settings_say_why() {
     )
     .unwrap_err();
     assert!(matches!(e, GenerateError::OddSyncPeriod { .. }), "{e}");
+    // no search deeper than 4096 steps: an open prime period over more states is
+    // refused, and so is a longer period
+    // (C(15, 6) = 5005 states)
+    let e = generate(&GenerateSpec::new(6, 15).prime(true), true, None).unwrap_err();
+    assert_eq!(
+        e,
+        GenerateError::OpenPeriodTooLong {
+            states: 5005,
+            max: 4096
+        }
+    );
+    let e = generate(&GenerateSpec::new(3, 5).period(5000, 5000), true, None).unwrap_err();
+    assert_eq!(e.to_string(), "period = 5000 is out of range: 1 to 4096");
     let e = generate(&GenerateSpec::new(12, 35).period(3, 3), false, None).unwrap_err();
     assert!(matches!(e, GenerateError::TooManyStates { .. }), "{e}");
     let e = generate(

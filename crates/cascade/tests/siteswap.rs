@@ -345,6 +345,13 @@ fn parse_errors_are_typed() {
         ("{10001}", K::ThrowTooLarge(10_000), 1),
         ("3}", K::UnopenedBraces, 2),
         ("RL", K::Empty, 3),
+        // 65 subpatterns inside each other: deeper than the limit, refused where the
+        // 65th opens (no recursion without bound)
+        (
+            &format!("{}3{}", "(".repeat(65), ")".repeat(65)),
+            K::TooDeep(64),
+            65,
+        ),
         (
             "(((3^1000)^1000)^10)",
             K::TooManyBeats(cascade::pattern::siteswap::MAX_BEATS),

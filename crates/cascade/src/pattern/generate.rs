@@ -43,6 +43,9 @@ pub const MAX_LISTED: u64 = 1_000_000;
 /// Largest `max_throw` (one character per throw, `z` = 35).
 pub const MAX_THROW: u32 = 35;
 
+/// Longest period searched, in steps (a beat, or a pair): the depth of the search.
+pub const MAX_PERIOD: u64 = 4096;
+
 /// Most jugglers.
 pub const MAX_JUGGLERS: u32 = 8;
 
@@ -201,6 +204,14 @@ pub enum GenerateError {
     /// No period and not prime: the list would be infinite.
     #[error("a period is needed (or prime patterns only, whose period the largest throw bounds)")]
     NeedPeriod,
+    /// Prime patterns with the period left open could be longer than the search goes.
+    #[error("prime patterns here can be as long as the {states} states; at most {max} are searched: give a period")]
+    OpenPeriodTooLong {
+        /// States (the longest possible prime period).
+        states: u64,
+        /// The longest period searched.
+        max: u64,
+    },
     /// A synchronous period must be even.
     #[error(
         "synchronous patterns have even periods (a pair takes 2 beats): {min}-{max} holds none"
@@ -539,8 +550,8 @@ fn search(spec: &GenerateSpec) -> Result<Search<'_>, GenerateError> {
         (None, None) => return Err(GenerateError::NeedPeriod),
         (min, max) => {
             let (min, max) = (min.or(max).unwrap_or(1), max.or(min).unwrap_or(1));
-            range("period", min, 1, 1_000_000)?;
-            range("period", max, 1, 1_000_000)?;
+            range("period", min, 1, MAX_PERIOD)?;
+            range("period", max, 1, MAX_PERIOD)?;
             if min > max {
                 return Err(GenerateError::EmptyPeriodRange { min, max });
             }
@@ -557,9 +568,16 @@ fn search(spec: &GenerateSpec) -> Result<Search<'_>, GenerateError> {
     } else {
         (min, max)
     };
-    // a prime walk visits each state at most once
+    // a prime walk visits each state at most once; an open period must fit the depth
     let smax = if spec.prime {
-        smax.min(u64::try_from(states).unwrap_or(u64::MAX))
+        let longest = u64::try_from(states).unwrap_or(u64::MAX);
+        if smax == u64::MAX && longest > MAX_PERIOD {
+            return Err(GenerateError::OpenPeriodTooLong {
+                states: longest,
+                max: MAX_PERIOD,
+            });
+        }
+        smax.min(longest)
     } else {
         smax
     };

@@ -232,6 +232,9 @@ pub enum ParseErrorKind {
     /// Juggling Lab's wildcard `?`.
     #[error("'?' (a wildcard for a transition) is not supported: `cascade transition` finds transitions")]
     Wildcard,
+    /// Subpatterns nested deeper than [`MAX_NESTING`].
+    #[error("subpatterns '( )' are nested more than {0} deep (the limit)")]
+    TooDeep(usize),
     /// The repeats and `*` expand the pattern beyond [`MAX_BEATS`] juggler-beats.
     #[error("the pattern expands to more than {0} juggler-beats (the limit)")]
     TooManyBeats(u64),
@@ -240,6 +243,9 @@ pub enum ParseErrorKind {
 /// Most characters a pattern may have (white space counted): the analysis of the
 /// longest pattern takes well under a second.
 pub const MAX_PATTERN_CHARS: usize = 20_000;
+
+/// Deepest nesting of `( )` subpatterns.
+pub const MAX_NESTING: usize = 64;
 
 /// Largest throw value (written `{n}`).
 pub const MAX_THROW: u32 = 10_000;
@@ -810,6 +816,8 @@ struct Reader {
     chars: Vec<(usize, char)>,
     pos: usize,
     len: usize,
+    /// Subpatterns open around the reader.
+    depth: usize,
 }
 
 impl Reader {
@@ -1178,8 +1186,13 @@ fn parse_pattern(r: &mut Reader, top: bool) -> Result<Pat, ParseError> {
             ')' => return r.err(K::UnopenedPair),
             '^' => return r.err(K::CaretOutsideGroup),
             '(' if r.opens_group() => {
+                if r.depth >= MAX_NESTING {
+                    return r.err(K::TooDeep(MAX_NESTING));
+                }
                 r.bump();
+                r.depth += 1;
                 let pat = parse_pattern(r, false)?;
+                r.depth -= 1;
                 if pat.items.is_empty() {
                     return r.err(K::EmptyGroup);
                 }
@@ -1443,6 +1456,7 @@ impl Siteswap {
             len: chars.len(),
             chars,
             pos: 0,
+            depth: 0,
         };
         if r.next_char().is_none() {
             return r.err(K::Empty);
