@@ -143,8 +143,14 @@ fn with_progress<T>(work: impl FnOnce(&AtomicU64) -> T) -> T {
         if show {
             s.spawn(|| {
                 let t0 = std::time::Instant::now();
+                let mut ticks = 0u32;
                 while !stop.load(Ordering::Relaxed) {
-                    std::thread::sleep(std::time::Duration::from_millis(200));
+                    // a short search ends without waiting out a whole refresh
+                    std::thread::sleep(std::time::Duration::from_millis(20));
+                    ticks += 1;
+                    if ticks % 10 != 0 {
+                        continue;
+                    }
                     let n = found.load(Ordering::Relaxed);
                     eprint!(
                         "\rsearching: {n} patterns found, {:.0} s ",
@@ -194,7 +200,7 @@ pub fn run_generate(a: GenerateArgs) -> Result<(), UserError> {
 /// must have the same balls and be vanilla asynchronous solo patterns (multiplexes
 /// allowed; a transition only multiplexes where a pattern does).
 ///
-/// Examples: cascade transition 3 51; cascade transition 531 b97531 --all --json
+/// Examples: cascade transition 3 51; cascade transition 531 b1 --all --json
 #[derive(Args, Debug)]
 #[command(verbatim_doc_comment)]
 pub struct TransitionArgs {
