@@ -200,7 +200,7 @@ pub fn run_generate(a: GenerateArgs) -> Result<(), UserError> {
 /// must have the same balls and be vanilla asynchronous solo patterns (multiplexes
 /// allowed; a transition only multiplexes where a pattern does).
 ///
-/// Examples: cascade transition 3 51; cascade transition 531 b1 --all --json
+/// Examples: cascade transition 3 51; cascade transition 531 612 --all --json
 #[derive(Args, Debug)]
 #[command(verbatim_doc_comment)]
 pub struct TransitionArgs {
