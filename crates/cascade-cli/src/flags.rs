@@ -31,7 +31,7 @@ pub const FLAGS: &[(Param, &str)] = &[
     (Param::HandSeparation, "--hand-separation"),
     (Param::PassingDistance, "--passing-distance"),
     (Param::JugglerPosition, "--juggler-at"),
-    (Param::JugglerFacing, "--juggler-at"),
+    (Param::JugglerFacing, "--juggler-at's facing"),
     (Param::FloorHeight, "--floor-height"),
     (Param::Restitution, "--restitution"),
     (Param::CatchOffset, "--catch-offset"),
