@@ -28,6 +28,7 @@
 //! assert_eq!(found.patterns, ["333", "423", "441", "504", "522", "531"]);
 //! ```
 
+use super::siteswap::push_count;
 use regex_lite::Regex;
 use serde::Serialize;
 use std::ops::ControlFlow;
@@ -442,11 +443,7 @@ impl Rhythm {
             let (steps, to) = (k / self.slots + 1, k % self.slots);
             let value = steps * self.beat;
             let mut t = String::new();
-            if value < 36 {
-                t.push(char::from_digit(value, 36).unwrap_or('?'));
-            } else {
-                t.push_str(&format!("{{{value}}}"));
-            }
+            push_count(&mut t, value);
             let (from_j, to_j, cross) = if self.sync {
                 (slot / 2, to / 2, slot % 2 != to % 2)
             } else {

@@ -751,8 +751,9 @@ fn digit_char(v: u32) -> char {
     char::from_digit(v, 36).unwrap_or('?')
 }
 
-/// Appends a ball count of a state: `0`-`9`, `a`-`z` (10-35), then `{36}`, `{37}`, …
-fn push_count(out: &mut String, c: u32) {
+/// Appends a ball count of a state, or a throw value: `0`-`9`, `a`-`z` (10-35), then
+/// `{36}`, `{37}`, … (the generator and the transitions write theirs with it too).
+pub(crate) fn push_count(out: &mut String, c: u32) {
     if c < 36 {
         out.push(digit_char(c));
     } else {

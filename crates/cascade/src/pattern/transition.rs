@@ -19,7 +19,7 @@
 //! // 3, 4, 51, 2 in a row: 34512 is a valid 3-ball pattern
 //! ```
 
-use super::siteswap::{PatternError, ValidSiteswap};
+use super::siteswap::{push_count, PatternError, ValidSiteswap};
 use serde::Serialize;
 use thiserror::Error;
 
@@ -95,24 +95,12 @@ fn trim(mut s: Vec<u32>) -> Vec<u32> {
 fn state_text(s: &[u32]) -> String {
     let mut t = String::new();
     for &c in s {
-        if c < 36 {
-            t.push(char::from_digit(c, 36).unwrap_or('?'));
-        } else {
-            t.push_str(&format!("{{{c}}}"));
-        }
+        push_count(&mut t, c);
     }
     if t.is_empty() {
         t.push('0');
     }
     t
-}
-
-fn throw_text(v: u32, out: &mut String) {
-    if v < 36 {
-        out.push(char::from_digit(v, 36).unwrap_or('?'));
-    } else {
-        out.push_str(&format!("{{{v}}}"));
-    }
 }
 
 /// The depth-first search of the transitions of exactly `k` throws from `a` to `b`.
@@ -185,7 +173,7 @@ impl Search<'_> {
                 text.push('[');
             }
             for &v in chosen.iter() {
-                throw_text(v, text);
+                push_count(text, v);
             }
             if chosen.len() > 1 {
                 text.push(']');
