@@ -619,3 +619,83 @@ fn vertical_aims_are_thrown_straight_up() {
     // Newton stops at those jumps (4.4e-12 m here)
     assert!(a.miss_m < 1e-11, "{a:?}");
 }
+
+/// The path length of a planar flight of `model` from `launch` over [0, t], by summing
+/// 20000 chords of its own `state` (a lower estimate that converges as the chords shrink).
+fn chord_length(model: &dyn FlightModel, launch: &Launch, t: f64) -> f64 {
+    let n = 20_000;
+    let at = |i: usize| {
+        let s = model.state(launch, t * i as f64 / n as f64).unwrap();
+        (s.x_m, s.y_m)
+    };
+    let mut prev = at(0);
+    (1..=n)
+        .map(|i| {
+            let p = at(i);
+            let d = (p.0 - prev.0).hypot(p.1 - prev.1);
+            prev = p;
+            d
+        })
+        .sum()
+}
+
+/// The aim's tolerance scale (`DragLaw::path_length_bound`) bounds every flight's path
+/// length, measured independently by chords of the model's state, and with heavy drag is
+/// within a small factor of it, where the drag-free u0 T + ½ g T² is orders of magnitude
+/// too large (the CI case of stop 23: an aim accepted 0.013 m off a 65 m fall because its
+/// tolerance was relative to the 4e6 m of ½ g T²).
+#[test]
+fn the_aims_scale_bounds_the_path_and_follows_drag() {
+    let beanbag = Ball::BEANBAG.with_drag(DragCoefficient::Morrison2013);
+    let cases: [(Model, f64, f64, f64, bool); 6] = [
+        // juggling: b = 7.8e-3 1/m, a 5-ball throw
+        (quadratic(G, 7.82e-3), 7.0, 80.0, 1.4, false),
+        (reynolds_ball(), 7.0, 80.0, 1.4, false),
+        // heavy drag: terminal speed √(g/b) = 0.3 m/s after a fast downward throw
+        (quadratic(G, 100.0), 30.0, -60.0, 20.0, true),
+        // a Morrison ball near Stokes flow: 0.1 mm of mass 1e-9 kg
+        (
+            Model::Ball(
+                BallDrag::new(G, Ball::new(1e-9, 1e-4, beanbag.drag).unwrap(), Air::AT_20C)
+                    .unwrap(),
+            ),
+            2.0,
+            30.0,
+            5.0,
+            true,
+        ),
+        // up and back under strong drag
+        (quadratic(G, 5.0), 20.0, 90.0, 4.0, true),
+        // the Moon, no air to speak of
+        (quadratic(1.625, 1e-9), 3.0, 45.0, 3.0, false),
+    ];
+    for (model, u0, elevation, t, heavy) in cases {
+        let law = model.drag_law().unwrap();
+        let launch = Launch::from_degrees(u0, elevation.abs()).unwrap();
+        // a downward launch: mirror the elevation
+        let launch = if elevation < 0.0 {
+            Launch::from_velocity(launch.vx_m_s(), -launch.vy_m_s()).unwrap()
+        } else {
+            launch
+        };
+        let g = model.gravity_m_s2();
+        let path = chord_length(&model, &launch, t);
+        let bound = law.path_length_bound(g, u0, t);
+        let free = u0 * t + 0.5 * g * t * t;
+        // a bound, up to the chords' rounding (1e-12 relative)
+        assert!(
+            bound >= path * (1.0 - 1e-12),
+            "{law:?}: {bound} < path {path}"
+        );
+        // and never looser than the drag-free one
+        assert!(bound <= free * (1.0 + 1e-15), "{law:?}: {bound} > {free}");
+        if heavy {
+            // heavy drag: the bound follows the flight, not ½ g T²
+            assert!(bound < 2.5 * path, "{law:?}: {bound} vs path {path}");
+            assert!(
+                free > 10.0 * path,
+                "{law:?}: the drag-free scale {free} vs {path}"
+            );
+        }
+    }
+}

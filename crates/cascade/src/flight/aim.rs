@@ -220,14 +220,15 @@ const JACOBIAN_TOL: f64 = 1e-8;
 /// residual: the start is ~1e-3 off, so the step it gives is ~C·1e-6 off either way.
 const FIRST_STEP_TOL: f64 = 1e-6;
 
-fn tolerance(tol: f64) -> Settings {
+pub(crate) fn tolerance(tol: f64) -> Settings {
     Settings::default()
         .with_tolerance(tol, tol)
         .expect("the aim's tolerances are in range")
 }
 
-/// Newton converged when the re-flown miss is below this times the flight's own length
-/// u0 T + g T²/2: the level of the integrator's own error at its default tolerance.
+/// Newton converged when the re-flown miss is below this times a bound of the flight's
+/// path length ([`DragLaw::path_length_bound`]; u0 T + g T²/2 where drag is light): the
+/// level of the integrator's own error at its default tolerance.
 const MISS_TOL: f64 = 1e-13;
 
 /// A miss still accepted (relative, as [`MISS_TOL`]) when Newton's steps fall to the
@@ -244,6 +245,32 @@ impl DragLaw {
             DragLaw::Quadratic { rate_per_m } => (rate_per_m * speed_m_s, *rate_per_m),
             DragLaw::Ball { ball, air } => ball.drag_per_s_and_slope(air, speed_m_s),
         }
+    }
+
+    /// An upper bound of the path length (m) of any flight under gravity g (m/s²) and
+    /// this drag that starts at air speed `speed_m_s` and lasts `t_s`: the scale of the
+    /// positions whose rounding bounds how closely an aim can hit. Without drag the speed
+    /// is at most u0 + g t, so L ≤ u0 t + ½ g t². The speed obeys d|u|/dt = -g û_y - D|u|
+    /// ≤ g - D|u|, so with D(v) ≥ b v it stays below u0/(1 + b u0 t) + v_t (v_t = √(g/b),
+    /// which solves that bound with equality or more) and L ≤ ln(1 + b u0 t)/b + v_t t;
+    /// with D(v) ≥ λ it stays below the solution of u' = g - λ u, and L ≤ (u0 - g/λ)(1 -
+    /// e^{-λt})/λ + g t/λ. The least of the three: with heavy drag the drag-free ½ g t²
+    /// can exceed the flight by orders of magnitude.
+    pub fn path_length_bound(&self, gravity_m_s2: f64, speed_m_s: f64, t_s: f64) -> f64 {
+        let (g, u0, t) = (gravity_m_s2, speed_m_s, t_s);
+        let (lin, quad) = match self {
+            DragLaw::Quadratic { rate_per_m } => (0.0, *rate_per_m),
+            DragLaw::Ball { ball, air } => ball.least_drag(air),
+        };
+        let mut bound = u0 * t + 0.5 * g * t * t;
+        if quad > 0.0 {
+            bound = bound.min((quad * u0 * t).ln_1p() / quad + (g / quad).sqrt() * t);
+        }
+        if lin > 0.0 {
+            let decayed = -(-lin * t).exp_m1();
+            bound = bound.min((u0 - g / lin) * decayed / lin + g * t / lin);
+        }
+        bound
     }
 
     /// The state at τ ≥ 0 ([`Param::ShiftedTime`]) of the planar air-relative `launch`
@@ -461,7 +488,18 @@ impl<M: FlightModel> Space<M> {
             (Some(p), _) => {
                 let v = self.ground(&pl, p);
                 let launch = self.launch(v).map_err(unreachable)?;
-                (v, self.miss(&launch, from_m, to_m, t)?, 0)
+                let miss_m = self.miss(&launch, from_m, to_m, t)?;
+                // the closed form is exact up to rounding: a miss beyond it (a NaN, say)
+                // is an answer the model cannot represent, not an aim
+                let scale = norm([p[0], p[1], 0.0]) * t + 0.5 * m.gravity_m_s2() * t * t;
+                if miss_m.is_nan() || miss_m > MISS_FLOOR * scale {
+                    return Err(unreachable(AimFailure::NotConverged {
+                        iterations: 0,
+                        miss_m,
+                        asked_speed_m_s: None,
+                    }));
+                }
+                (v, miss_m, 0)
             }
             (None, Some(law)) => self.newton(&law, &pl, from_m, to_m, t, unreachable)?,
             (None, None) => {
@@ -556,7 +594,8 @@ impl<M: FlightModel> Space<M> {
             let e = self.miss_vector(&launch, from_m, to_m, t)?;
             Ok((e, norm(e)))
         };
-        let scale = |p: [f64; 2]| p[0].hypot(p[1]) * t + 0.5 * g * t * t;
+        // the rounding of the flown positions is relative to the flight's path length
+        let scale = |p: [f64; 2]| law.path_length_bound(g, p[0].hypot(p[1]), t);
         let jac_settings = tolerance(JACOBIAN_TOL);
         let max_speed = Param::LaunchSpeed.range().max;
         let mut asked: Option<f64> = None;

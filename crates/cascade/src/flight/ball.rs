@@ -84,6 +84,11 @@ fn morrison_beyond_stokes_with_slope(re: f64) -> (f64, f64) {
     (beta, slope)
 }
 
+/// A lower bound of Morrison's C_d(Re) over every Re > 0: its least value is 0.0902,
+/// at Re = 4.44e5 (the drag crisis; a scan of Re over 1e-3 to 1e12 at 1.7e-5 decades,
+/// where beyond it C_d rises to its limit 0.25), rounded down.
+const MORRISON_CD_MIN: f64 = 0.09;
+
 /// Still air.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Air {
@@ -208,6 +213,21 @@ impl Ball {
                     quad_lo: 0.0,
                 }
             }
+        }
+    }
+
+    /// Two lower bounds of the drag deceleration per unit velocity D(v) = b(v)·v at
+    /// every speed v: D(v) ≥ `.0` (1/s) and D(v) ≥ `.1`·v (`.1` in 1/m). With a constant
+    /// C_d, (0, k C_d); with Morrison's law, its Stokes part 12kμ/(ρr) (the rest is ≥ 0)
+    /// and k·[`MORRISON_CD_MIN`].
+    pub(crate) fn least_drag(&self, air: &Air) -> (f64, f64) {
+        let k = air.density_kg_m3 * self.area_m2() / (2.0 * self.mass_kg);
+        match self.drag {
+            DragCoefficient::Constant(cd) => (0.0, k * cd),
+            DragCoefficient::Morrison2013 => (
+                k * 12.0 * air.viscosity_pa_s / (air.density_kg_m3 * self.radius_m),
+                k * MORRISON_CD_MIN,
+            ),
         }
     }
 
