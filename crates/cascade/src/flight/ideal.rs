@@ -78,6 +78,11 @@ impl FlightModel for Ideal {
         false
     }
 
+    /// x = v0x τ, vx = v0x.
+    fn separable_response(&self, tau_s: f64) -> Option<[f64; 2]> {
+        Some([tau_s, 1.0])
+    }
+
     fn flight_to(&self, launch: &Launch, catch: Catch) -> Result<PlanarFlight, FlightError> {
         if catch.updraft_m_s != 0.0 {
             return Err(FlightError::WindWithoutAir { model: self.name() });

@@ -45,7 +45,7 @@
 //! paper's "first-order representation", kept as a reference model.
 
 use super::series::{
-    e_offset, exp_ratios, expm1_minus_x, lambert_w0_from_branch, log_ratios, omega_over_eps_small,
+    e_offset, exp_ratios, lambert_w0_from_branch, log_ratios, omega_over_eps_small,
     OMEGA_SERIES_MAX,
 };
 use super::space::sane_flight_to;
@@ -159,14 +159,16 @@ impl FlightModel for LinearDrag {
             });
         }
         let s = lam * t;
-        let one_minus_e = -(-s).exp_m1(); // 1 - e^{-s}
+        // (1 - e^{-s})/λ = τ φ₁(s) and (e^{-s} - 1 + s)/λ² = τ² φ₂(s): written with the
+        // ratios, so that a λ whose square (or λ·(1 - e^{-s})) underflows stays exact
+        let (phi1, phi2) = exp_ratios(s);
         let e = (-s).exp();
         Ok(State {
-            x_m: vx0 * one_minus_e / lam,
+            x_m: vx0 * t * phi1,
             // (v0y + g/λ)(1 - e^{-s})/λ - gτ/λ = v0y(1 - e^{-s})/λ - (g/λ²)(e^{-s} - 1 + s)
-            y_m: vy0 * one_minus_e / lam - g / (lam * lam) * expm1_minus_x(-s),
+            y_m: vy0 * t * phi1 - g * t * t * phi2,
             vx_m_s: vx0 * e,
-            vy_m_s: vy0 * e - g * one_minus_e / lam,
+            vy_m_s: vy0 * e - g * t * phi1,
         })
     }
 
@@ -300,9 +302,15 @@ impl FlightModel for LinearDrag {
         if lam == 0.0 {
             return Some(0.5 * g * flight_time_s);
         }
-        let s = lam * flight_time_s;
-        let one_m = -(-s).exp_m1();
-        Some(g * expm1_minus_x(-s) / (lam * one_m))
+        // g (e^{-s} - 1 + s) / (λ (1 - e^{-s})) = g T φ₂(s)/φ₁(s), s = λT (no underflow)
+        let (phi1, phi2) = exp_ratios(lam * flight_time_s);
+        Some(g * flight_time_s * phi2 / phi1)
+    }
+
+    /// x = v0x τ φ₁(λτ) = v0x (1 - e^{-λτ})/λ, vx = v0x e^{-λτ} (eqs. 31, 33).
+    fn separable_response(&self, tau_s: f64) -> Option<[f64; 2]> {
+        let s = self.rate_per_s * tau_s;
+        Some([tau_s * exp_ratios(s).0, (-s).exp()])
     }
 
     /// v0x = λR / (1 - e^{-λT}) (eq. 31 at landing), R/T as λ → 0.
@@ -311,6 +319,30 @@ impl FlightModel for LinearDrag {
         if lam == 0.0 {
             return Some(range_m / flight_time_s);
         }
-        Some(range_m * lam / (-(-lam * flight_time_s).exp_m1()))
+        Some(range_m / (flight_time_s * exp_ratios(lam * flight_time_s).0))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A rate so small that λ² underflows: the state and the inverse closed forms are the
+    /// drag-free ones (eqs. 1-4), to rounding (1e-15 relative: λτ = 1e-300 changes
+    /// nothing representable).
+    #[test]
+    fn a_vanishing_rate_is_the_ideal_flight() {
+        let m = LinearDrag::new(9.81, 1e-300).unwrap();
+        let l = Launch::from_velocity(1.5, 4.0).unwrap();
+        let t = 0.6;
+        let s = m.state(&l, t).unwrap();
+        let want = [1.5 * t, 4.0 * t - 0.5 * 9.81 * t * t, 1.5, 4.0 - 9.81 * t];
+        for (got, want) in [s.x_m, s.y_m, s.vx_m_s, s.vy_m_s].into_iter().zip(want) {
+            assert!((got - want).abs() <= 1e-15 * want.abs(), "{got} vs {want}");
+        }
+        let vy = m.vertical_speed_for_flight_time(t).unwrap();
+        assert!((vy - 0.5 * 9.81 * t).abs() <= 1e-15 * vy);
+        let vx = m.horizontal_speed_for_range(t, 0.9).unwrap();
+        assert!((vx - 0.9 / t).abs() <= 1e-15 * vx);
     }
 }

@@ -44,6 +44,7 @@ mod ideal;
 mod lanes;
 mod linear;
 mod quadratic;
+mod sensitivity;
 mod series;
 pub mod space;
 #[cfg(feature = "native")]
@@ -55,6 +56,7 @@ pub use hodograph::Hodograph;
 pub use ideal::Ideal;
 pub use linear::LinearDrag;
 pub use quadratic::{QuadraticDrag, QuadraticMethod};
+pub use sensitivity::{CatchSensitivity, Sensitivity3};
 pub use space::{Catch, Flight3, Launch3, PlanarFlight, Space, State3, Vec3};
 
 use crate::integrate::IntegrateError;
@@ -568,6 +570,16 @@ pub trait FlightModel: Send + Sync {
         None
     }
 
+    /// Where drag acts on each velocity component separately (ideal, linear drag), the
+    /// state at τ is linear in the launch velocity, the same for every component: the
+    /// pair [∂x/∂v0x (s), ∂vx/∂v0x] at `tau_s` ≥ 0. `None` (the default) for any other
+    /// model; [`Space::sensitivity`] then integrates the variational equations of its
+    /// [`drag_law`](FlightModel::drag_law).
+    fn separable_response(&self, tau_s: f64) -> Option<[f64; 2]> {
+        let _ = tau_s;
+        None
+    }
+
     /// The flights of many launches to their catches into `out` (all three the same
     /// length), each exactly as [`FlightModel::flight_to`] gives it; models with a
     /// batched kernel override this.
@@ -777,6 +789,9 @@ impl FlightModel for Model {
     }
     fn drag_law(&self) -> Option<DragLaw> {
         self.inner().drag_law()
+    }
+    fn separable_response(&self, tau_s: f64) -> Option<[f64; 2]> {
+        self.inner().separable_response(tau_s)
     }
     fn flight_to(&self, launch: &Launch, catch: Catch) -> Result<PlanarFlight, FlightError> {
         self.inner().flight_to(launch, catch)

@@ -1,23 +1,5 @@
 //! Small special functions evaluated without cancellation, for the closed forms.
 
-/// e^x - 1 - x, accurate to a few ulps for every finite x (Taylor series for |x| < 1).
-pub(crate) fn expm1_minus_x(x: f64) -> f64 {
-    if x.abs() < 1.0 {
-        // Σ_{k≥2} x^k / k!; for |x| < 1 the 18th term is below 2^-53 of the first.
-        let mut term = 0.5 * x * x;
-        let mut sum = term;
-        let mut k = 2.0;
-        while term.abs() > 1e-17 * sum.abs() {
-            k += 1.0;
-            term *= x / k;
-            sum += term;
-        }
-        sum
-    } else {
-        x.exp_m1() - x
-    }
-}
-
 /// (1 - e^{-s})/s and (e^{-s} - 1 + s)/s² for every finite s (1 and 1/2 at s = 0),
 /// accurate to a few ulps: by their Taylor series Σ (-s)^k/(k+1)! and Σ (-s)^k/(k+2)!
 /// for |s| < 1 (a fixed Horner polynomial of degree 17: the next term is below 2^-53 of
@@ -332,13 +314,5 @@ mod tests {
             assert!((p1 / w1 - 1.0).abs() < 4e-16, "φ1({s}) = {p1} vs {w1}");
             assert!((p2 / w2 - 1.0).abs() < 4e-16, "φ2({s}) = {p2} vs {w2}");
         }
-    }
-
-    #[test]
-    fn expm1_minus_x_small_and_large() {
-        // x²/2 + x³/6 + x⁴/24: the next term, x⁵/120, is 1e-27.
-        assert!((expm1_minus_x(1e-5) - (5e-11 + 1e-15 / 6.0 + 1e-20 / 24.0)).abs() < 1e-26);
-        let x: f64 = 2.0;
-        assert!((expm1_minus_x(x) - (x.exp() - 1.0 - x)).abs() < 1e-15);
     }
 }

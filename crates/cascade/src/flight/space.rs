@@ -386,7 +386,7 @@ impl<M: FlightModel> Space<M> {
     }
 
     /// The air-relative planar launch, its horizontal direction, and the catch.
-    fn in_air(
+    pub(crate) fn in_air(
         &self,
         launch: &Launch3,
         catch_height_m: f64,
