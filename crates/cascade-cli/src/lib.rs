@@ -11,6 +11,7 @@ mod aim;
 pub mod animate;
 mod design;
 pub mod embed;
+mod export;
 pub mod fit;
 mod flags;
 mod flights;
@@ -22,6 +23,7 @@ mod montecarlo;
 mod output;
 mod reproduce;
 mod rhythm_flags;
+mod robot;
 mod schedule;
 mod siteswap;
 pub mod space_flags;
@@ -79,6 +81,16 @@ pub(crate) enum Command {
     Generate(generate::GenerateArgs),
     #[command(about = "The shortest throws from one siteswap into another, and back")]
     Transition(generate::TransitionArgs),
+    #[command(
+        about = "A robot's throw table: release, launch, catch, their Jacobian and the error margins of every throw"
+    )]
+    Robot(robot::RobotArgs),
+    #[command(about = "Write a pattern for Juggling Lab (JML) or Passist (JIF)")]
+    Export(export::ExportArgs),
+    #[command(
+        about = "Read a Juggling Lab (JML) or Passist (JIF) pattern back: its throws and timing"
+    )]
+    Import(export::ImportArgs),
     #[command(
         about = "Watch a pattern fly: one self-contained HTML viewer (2D, 3D, ladder), or a GIF"
     )]
@@ -167,6 +179,9 @@ pub fn run(cli: Cli) -> Result<u8, UserError> {
         Command::Pattern(a) => siteswap::run_pattern(a),
         Command::Generate(a) => generate::run_generate(a),
         Command::Transition(a) => generate::run_transition(a),
+        Command::Robot(a) => robot::run(a),
+        Command::Export(a) => export::run_export(a),
+        Command::Import(a) => export::run_import(a),
         Command::Animate(a) => animate::run_animate(a),
         Command::Fit(a) => fit::run(a),
         Command::Take(a) => fit::run_take(a),

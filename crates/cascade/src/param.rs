@@ -279,6 +279,9 @@ params! {
     SampleStep => "sample step", "s", Range::above(0.0);
     /// Number of rhythm cycles to sample.
     Cycles => "cycles", "", Range::new(0.0, false, 1e6, true);
+    /// Number of hand periods in a robot's throw table: whole, and bounded so that a
+    /// table's rows (streamed) end in minutes.
+    TableCycles => "hand periods of a throw table", "", Range::new(1.0, true, 1e6, true).whole();
     /// Number of hand periods to simulate.
     Periods => "periods", "", Range::new(0.0, false, 1e5, true);
     /// Depth of the scoop a hand carries a ball through.

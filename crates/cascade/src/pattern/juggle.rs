@@ -421,6 +421,25 @@ impl Hands {
         })
     }
 
+    /// Where juggler `j` of `jugglers` stands (the point between its throw points, m)
+    /// and the horizontal unit vector [x, z] it faces, as [`Hands::for_jugglers`] places
+    /// it: juggler 0 of one at the origin facing +z.
+    pub fn juggler_frame(&self, j: u32, jugglers: u32) -> (Vec3, [f64; 2]) {
+        match self.jugglers_at.get(j as usize) {
+            Some(p) => {
+                let (s, c) = p.facing_deg.to_radians().sin_cos();
+                ([p.x_m, 0.0, p.z_m], [c, s])
+            }
+            None if jugglers <= 1 => ([0.0; 3], [0.0, 1.0]),
+            None => {
+                let r = 0.5 * self.passing_distance_m;
+                let th = std::f64::consts::TAU * j as f64 / jugglers as f64;
+                let (s, c) = th.sin_cos();
+                ([-r * s, 0.0, r - r * c], [s, c])
+            }
+        }
+    }
+
     /// The places set for the jugglers of a passing pattern (empty: the circle).
     pub fn jugglers_at(&self) -> &[JugglerPlace] {
         &self.jugglers_at

@@ -27,9 +27,11 @@
 //! ```
 
 pub mod bounce;
+pub mod export;
 pub mod generate;
 pub mod juggle;
 pub mod report;
+pub mod robot;
 pub mod scene;
 pub mod siteswap;
 pub mod transition;
