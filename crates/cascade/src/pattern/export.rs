@@ -246,8 +246,13 @@ pub fn jml<M: FlightModel>(j: &Juggle<M>, title: &str) -> Result<String, ExportE
     let mut events: Vec<Event> = Vec::new();
     let mut add = |t: f64, hand: u8, at_m: Vec3, item: (&'static str, u32, String)| match events
         .iter_mut()
-        .find(|e| e.hand == hand && (e.t - t).abs() < 1e-9)
-    {
+        // a multiplex's throws (or catches) at one instant are one event; a catch and a
+        // throw at one instant stay two, which the 1 ms rule then refuses
+        .find(|e| {
+            e.hand == hand
+                && (e.t - t).abs() < 1e-9
+                && e.items.first().is_some_and(|i| i.0 == item.0)
+        }) {
         Some(e) => e.items.push(item),
         None => events.push(Event {
             t,
