@@ -205,6 +205,55 @@ transition = command(
 )
 
 
+def _robot_result(code: int, out: str, args: Dict[str, Any]) -> Any:
+    doc = json.loads(out)
+    try:
+        import pandas as pd
+    except ImportError:  # pragma: no cover - pandas is optional
+        raise ImportError("robot() returns a DataFrame: pip install pandas") from None
+    columns = list(doc["units"])
+    frame = pd.DataFrame(doc["rows"], columns=columns)
+    frame.attrs = {k: v for k, v in doc.items() if k != "rows"}
+    return frame
+
+
+robot = command(
+    "robot",
+    "A robot's throw table: for every throw over the cycles, the release, the launch "
+    "velocity, the catch, the Jacobian of the catch and the timing, speed and direction "
+    "margins (exact and first order).",
+    "pandas.DataFrame\n    One row per throw, the columns of ``cascade robot`` (their "
+    "units in ``frame.attrs['units']``, the settings in the other ``attrs``).",
+    exclude={"format", "output"},
+    fixed=("--format", "json"),
+    result=_robot_result,
+)
+
+
+def _export_result(code: int, out: str, args: Dict[str, Any]) -> str:
+    return os.fspath(args["output"]) if args.get("output") is not None else out
+
+
+export = command(
+    "export",
+    "Write a pattern for Juggling Lab (JML, version 3) or Passist (JIF), at this "
+    "project's computed release and catch points and times.",
+    "str\n    The file's text, or with ``output=`` the path written (whole or not at all).",
+    fixed=(),
+    result=_export_result,
+)
+
+import_pattern = command(
+    "import",
+    "Read a Juggling Lab (JML) or Passist (JIF) pattern back: its throws and timing, "
+    "with the format's rules checked.",
+    "dict\n    ``format``, ``title``, ``jugglers``, ``balls``, ``period_s``, ``perm`` and "
+    "``throws`` (time, hands, flight time, ball, points), as ``cascade import --json`` "
+    "prints them.",
+    python_name="import_pattern",
+)
+
+
 def _reproduce_result(code: int, out: str, args: Dict[str, Any]) -> Dict[str, Any]:
     folder = os.fspath(args["out"])
     return {"out": folder, "files": sorted(os.listdir(folder)), "message": out.strip()}

@@ -215,3 +215,41 @@ def test_generate_and_transition():
     t = cj.transition("3", "51")
     assert (t["into"], t["back"]) == (["4"], ["2"])
     assert cj.Siteswap("3" + t["into"][0] + "51" + t["back"][0]).valid
+
+
+def test_robot_table_is_a_dataframe():
+    # 3 balls, hand period 2 beats: 2 throws per cycle, 4 cycles
+    t = cj.robot("3", beat=0.25, dwell_ratio=0.3, cycles=4, quadratic_drag=0.0078)
+    assert len(t) == 8
+    for c in ("release_time_s", "launch_vy_m_s", "catch_x_m", "timing_margin_s",
+              "speed_margin_m_s", "direction_margin_deg"):
+        assert c in t.columns
+    assert t.attrs["units"]["catch_time_s"] == "s"
+    # the vanilla timing margin is the hand window, min(D, V) = 2 b min(r, 1 - r)
+    assert abs(t["timing_margin_s"] - 0.15).max() < 1e-12
+    # each row's catch time is its release plus its flight
+    assert abs(t["release_time_s"] + t["flight_time_s"] - t["catch_time_s"]).max() < 1e-12
+    assert sorted(t["ball"].unique()) == [0, 1, 2]
+    with pytest.raises(cj.ParameterError, match="reach"):
+        cj.robot("3", beat=0.25, reach=-1)
+
+
+def test_export_and_import_round_trip(tmp_path):
+    jml = cj.export("531", beat=0.25, format="jml")
+    assert jml.startswith('<?xml version="1.0"?>\n<!DOCTYPE jml SYSTEM "file://jml.dtd">')
+    out = tmp_path / "p.jif"
+    assert cj.export("<3p|3p>", beat=0.3, format="jif", output=out) == str(out)
+    jif = json.loads(out.read_text())
+    assert [l["type"] for l in jif["limbs"]] == ["right hand", "left hand"] * 2
+    back = cj.import_pattern(out)
+    assert back["format"] == "jif" and back["jugglers"] == 2 and back["balls"] == 6
+    # the passing period: 2 beats of 0.3 s, and 4 throws in it
+    assert abs(back["period_s"] - 0.6) < 1e-12 and len(back["throws"]) == 4
+    p = tmp_path / "p.jml"
+    p.write_text(jml)
+    assert len(cj.import_pattern(p)["throws"]) == 6
+    p.write_text(jml.replace('<catch path="1"/>', ""))
+    with pytest.raises(cj.CascadeError, match="uccessive"):
+        cj.import_pattern(p)
+    with pytest.raises(cj.CascadeError, match="0.001 s"):
+        cj.export("3", beat=0.25, dwell=0, format="jml")

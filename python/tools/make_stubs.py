@@ -148,12 +148,15 @@ GENERATED = [
     ("siteswap", "Dict[str, Any]"),
     ("generate", "Dict[str, Any]"),
     ("transition", "Dict[str, Any]"),
+    ("robot", "Any"),
+    ("export", "str"),
+    ("import_pattern", "Dict[str, Any]"),
     ("reproduce", "Dict[str, Any]"),
     ("flights_file", "str"),
     ("positions", "Positions"),
     ("montecarlo", "Dict[str, Any]"),
 ]
-COMMAND_OF = {"flights_file": "flights", "positions": "pattern"}
+COMMAND_OF = {"flights_file": "flights", "positions": "pattern", "import_pattern": "import"}
 EXTRA = {"shard": "Optional[Tuple[int, int]]", "client": "Any", "shards": "Optional[int]"}
 
 
