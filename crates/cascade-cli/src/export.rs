@@ -21,7 +21,8 @@ pub const EXPORT_DWELL_RATIO: f64 = 0.3;
 /// Passist's JIF, one hand period with the ball of every throw and the permutation of
 /// the balls after it, at this project's computed release and catch points and times.
 ///
-/// JML: one delay symmetry, a <position> per juggler, and per hand an event at each
+/// JML: one delay symmetry (and a switchdelay "(1,1*)" with half the events where the
+/// second half period mirrors the first), a <position> per juggler, and per hand an event at each
 /// release (<throw ... type="toss">, or "bounce") and at each catch, in centimetres
 /// with Juggling Lab's z up; Juggling Lab redraws drag-free arcs between the events
 /// (the file's <info> says so). JIF: meta, jugglers (whole metres, as Passist's

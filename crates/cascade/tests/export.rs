@@ -234,6 +234,49 @@ fn check_jml(text: &str) -> Result<(), String> {
             }
         }
     }
+    // a switchdelay "(1,1*)": each event again half a period later in the other hand,
+    // its paths mapped by σ, where σ∘σ is the delay's pperm (Kotlin's assertValid)
+    let others: Vec<_> = el("symmetry")
+        .filter(|s| s.attribute("type") != Some("delay"))
+        .collect();
+    match &others[..] {
+        [] => {}
+        [sd] if sd.attribute("type") == Some("switchdelay") && jugglers == 1 => {
+            if sd.attribute("jperm") != Some("(1,1*)") {
+                return Err("switchdelay jperm".into());
+            }
+            let sigma = perm_of(sd.attribute("pperm").ok_or("pperm")?, paths).ok_or("pperm")?;
+            if (0..paths).any(|p| sigma[sigma[p]] != perm[p]) {
+                return Err("switchdelay not compatible with the delay".into());
+            }
+            let mut inverse = vec![0; paths];
+            for (k, &v) in perm.iter().enumerate() {
+                inverse[v] = k;
+            }
+            let half = 0.5 * delay;
+            let images: Vec<_> = trs
+                .iter()
+                .map(|&(t, hand, throw, p)| {
+                    if t + half < delay {
+                        (t + half, hand ^ 1, throw, sigma[p])
+                    } else {
+                        (t + half - delay, hand ^ 1, throw, inverse[sigma[p]])
+                    }
+                })
+                .collect();
+            trs.extend(images);
+            let mut more = Vec::new();
+            for (&h, ts) in &hand_times {
+                for &t in ts {
+                    more.push((h ^ 1, (t + half) % delay));
+                }
+            }
+            for (h, t) in more {
+                hand_times.entry(h).or_default().push(t);
+            }
+        }
+        _ => return Err("symmetries other than a delay and one switchdelay".into()),
+    }
     for hand in 0..2 * jugglers {
         let ts = hand_times
             .get_mut(&hand)
@@ -420,6 +463,26 @@ fn check_jif(text: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// The patterns whose second half period mirrors the first (the other hand, half a
+/// period later: odd periods, `*`) get a switchdelay and list half the events, as
+/// Juggling Lab writes them; the others (a sync pattern, a multiplex) the delay alone.
+#[test]
+fn switchdelay_where_the_pattern_has_one() {
+    for (pattern, has) in [
+        ("3", true),
+        ("531", true),
+        ("97531", true),
+        ("(6x,4)*", true),
+        ("(4,4)", false),
+        ("441", true),
+        ("<3p|3p>", false),
+    ] {
+        let text = export::jml(&juggle(pattern, models()[1]), pattern).unwrap();
+        assert_eq!(text.contains("type=\"switchdelay\""), has, "{pattern}");
+        assert_eq!(text.matches("type=\"delay\"").count(), 1);
+    }
+}
+
 /// Issue 17, "done when" 2: the JML and JIF of every pattern keep the loader's rules and
 /// the schema, and read back (`export::import`) to the pattern's throws: release times,
 /// hands and flight times to 1e-6 s (the file's 6 decimals), points to 1e-7 m (6
@@ -487,8 +550,11 @@ fn files_keep_the_rules_and_round_trip() {
 /// reading and by the importer, each naming what is wrong.
 #[test]
 fn broken_files_are_refused() {
-    let j = juggle("3", models()[0]);
-    let good = export::jml(&j, "3").unwrap();
+    // 51: a delay symmetry alone (its two halves are not mirror images)
+    let j = juggle("51", models()[0]);
+    let good = export::jml(&j, "51").unwrap();
+    assert!(!good.contains("switchdelay"));
+    check_jml(&good).unwrap();
     let broken = [
         (
             good.replace(
@@ -523,6 +589,22 @@ fn broken_files_are_refused() {
             Err(ImportError::Rule(m)) => assert!(m.contains(why), "{m} (wanted {why})"),
             other => panic!("{why}: {other:?}"),
         }
+    }
+    // 3: a switchdelay, as Juggling Lab writes the cascade; one whose σ² is not the
+    // delay's pperm is refused
+    let j = juggle("3", models()[0]);
+    let good = export::jml(&j, "3").unwrap();
+    assert!(good.contains(
+        "<symmetry type=\"delay\" pperm=\"(1,3,2)\" delay=\"0.5\"/>\n<symmetry type=\"switchdelay\" jperm=\"(1,1*)\" pperm=\"(1,2,3)\"/>"
+    ));
+    let bad = good.replace(
+        "jperm=\"(1,1*)\" pperm=\"(1,2,3)\"",
+        "jperm=\"(1,1*)\" pperm=\"(1,3,2)\"",
+    );
+    assert!(check_jml(&bad).is_err());
+    match export::import(&bad) {
+        Err(ImportError::Rule(m)) => assert!(m.contains("not compatible"), "{m}"),
+        other => panic!("{other:?}"),
     }
     let jif = serde_json::to_string(&export::jif(&j, "3").unwrap()).unwrap();
     for (text, what) in [

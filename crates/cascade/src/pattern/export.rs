@@ -7,7 +7,10 @@
 //!
 //! # JML (Juggling Lab, version 3)
 //! One `<prop type="ball">`, `<setup>` with a path per ball, exactly one `delay`
-//! symmetry (the hand period, in seconds, and the path permutation `pperm`), a
+//! symmetry (the hand period, in seconds, and the path permutation `pperm`), and where
+//! the second half of the period mirrors the first (the other hand half a period later:
+//! the cascade, 531, `*`) a `switchdelay` with `jperm="(1,1*)"` and only the first
+//! half's events, as Juggling Lab writes such patterns; a
 //! `<position>` per juggler, and per hand an `<event>` at each release holding its
 //! `<throw path=.. type="toss">` (a bounce: `type="bounce"` with its floor and style) and
 //! at each catch its `<catch path=..>`, at this project's release and catch points and
@@ -311,6 +314,20 @@ pub fn jml<M: FlightModel>(j: &Juggle<M>, title: &str) -> Result<String, ExportE
     }
     events.sort_by(|a, b| a.t.total_cmp(&b.t).then(a.hand.cmp(&b.hand)));
     let n = labels.perm.len();
+    let frames: Vec<(Vec3, [f64; 2])> = (0..jugglers)
+        .map(|k| hands.juggler_frame(k, jugglers))
+        .collect();
+    // where the second half of the period mirrors the first (a 3-ball cascade, 531:
+    // the other hand, half a period later), only the first half is written, with a
+    // switchdelay symmetry, as Juggling Lab writes such patterns
+    let switch = if jugglers == 1 {
+        switch_symmetry(&events, &frames, period, &labels.perm)
+    } else {
+        None
+    };
+    if let Some((_, half)) = &switch {
+        events.retain(|e| e.t < half - 1e-9);
+    }
     let mut x = String::new();
     let w = &mut x;
     let _ = writeln!(w, "<?xml version=\"1.0\"?>");
@@ -338,9 +355,13 @@ pub fn jml<M: FlightModel>(j: &Juggle<M>, title: &str) -> Result<String, ExportE
         cycles(&labels.perm),
         num(period)
     );
-    let frames: Vec<(Vec3, [f64; 2])> = (0..jugglers)
-        .map(|k| hands.juggler_frame(k, jugglers))
-        .collect();
+    if let Some((sigma, _)) = &switch {
+        let _ = writeln!(
+            w,
+            "<symmetry type=\"switchdelay\" jperm=\"(1,1*)\" pperm=\"{}\"/>",
+            cycles(sigma)
+        );
+    }
     for (k, (at, f)) in frames.iter().enumerate() {
         // the body 30 cm behind the hands (Juggling Lab puts the hands 30 cm forward)
         let (gx, gy) = (100.0 * at[0] - 30.0 * f[0], -(100.0 * at[2] - 30.0 * f[1]));
@@ -356,10 +377,7 @@ pub fn jml<M: FlightModel>(j: &Juggle<M>, title: &str) -> Result<String, ExportE
     }
     for e in &events {
         let jg = (e.hand / 2) as usize;
-        let (at, f) = frames[jg];
-        let d = [e.at_m[0] - at[0], e.at_m[2] - at[2]];
-        let right = [-f[1], f[0]];
-        let (lx, ly) = (d[0] * right[0] + d[1] * right[1], d[0] * f[0] + d[1] * f[1]);
+        let (lx, ly) = local(e, &frames);
         let _ = writeln!(
             w,
             "<event x=\"{}\" y=\"{}\" z=\"{}\" t=\"{}\" hand=\"{}:{}\">",
@@ -382,6 +400,87 @@ pub fn jml<M: FlightModel>(j: &Juggle<M>, title: &str) -> Result<String, ExportE
     let _ = writeln!(w, "</pattern>");
     let _ = writeln!(w, "</jml>");
     Ok(x)
+}
+
+/// An event's horizontal place in its juggler's frame: (to its right, forward), m.
+fn local(e: &Event, frames: &[(Vec3, [f64; 2])]) -> (f64, f64) {
+    let (at, f) = frames[(e.hand / 2) as usize];
+    let d = [e.at_m[0] - at[0], e.at_m[2] - at[2]];
+    (d[0] * -f[1] + d[1] * f[0], d[0] * f[0] + d[1] * f[1])
+}
+
+/// The switchdelay symmetry of one juggler's events, if they have it: every event in
+/// the second half of the period is the image of one in the first half (half a period
+/// earlier, the other hand, mirrored across the juggler: x negated, y and z kept, the
+/// same transitions), with one path permutation σ (1-based in the file) whose square is
+/// the delay's. Returns σ and the half period.
+fn switch_symmetry(
+    events: &[Event],
+    frames: &[(Vec3, [f64; 2])],
+    period: f64,
+    delay_perm: &[u32],
+) -> Option<(Vec<u32>, f64)> {
+    let half = 0.5 * period;
+    let n = delay_perm.len();
+    let mut sigma = vec![u32::MAX; n];
+    let (first, second): (Vec<&Event>, Vec<&Event>) =
+        events.iter().partition(|e| e.t < half - 1e-9);
+    if first.len() != second.len() || first.is_empty() {
+        return None;
+    }
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
+    for e in &first {
+        let (lx, ly) = local(e, frames);
+        let image = second.iter().find(|o| {
+            let (ox, oy) = local(o, frames);
+            o.hand == e.hand ^ 1
+                && close(o.t, e.t + half)
+                && close(ox, -lx)
+                && close(oy, ly)
+                && close(o.at_m[1], e.at_m[1])
+                && o.items.len() == e.items.len()
+        })?;
+        // one transition of each kind per event, so the paths pair up unambiguously
+        for kind in ["throw", "catch"] {
+            let a: Vec<_> = e.items.iter().filter(|i| i.0 == kind).collect();
+            let b: Vec<_> = image.items.iter().filter(|i| i.0 == kind).collect();
+            if a.len() != b.len() || a.len() > 1 {
+                return None;
+            }
+            if let (Some(a), Some(b)) = (a.first(), b.first()) {
+                if a.2 != b.2 {
+                    return None;
+                }
+                let (p, q) = (a.1 as usize - 1, b.1 - 1);
+                if sigma[p] != u32::MAX && sigma[p] != q {
+                    return None;
+                }
+                sigma[p] = q;
+            }
+        }
+    }
+    // a ball that only the second half shows: σ(σ(r)) = pperm(r) gives σ(p) for p = σ(r)
+    loop {
+        let mut changed = false;
+        for r in 0..n {
+            let p = sigma[r];
+            if (p as usize) < n && sigma[p as usize] == u32::MAX {
+                sigma[p as usize] = delay_perm[r];
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let total = sigma.iter().all(|&q| (q as usize) < n);
+    let mut seen = vec![false; n];
+    let bijective = total
+        && sigma
+            .iter()
+            .all(|&q| !std::mem::replace(&mut seen[q as usize], true));
+    let squares = bijective && (0..n).all(|p| sigma[sigma[p] as usize] == delay_perm[p]);
+    squares.then_some((sigma, half))
 }
 
 /// A permutation of 0..n in cycle notation on 1..n: "(1,3,2)", fixed points as "(k)";
@@ -836,16 +935,46 @@ fn import_jml(text: &str) -> Result<Imported, ImportError> {
             delays.len()
         )));
     }
-    if el("symmetry").count() != 1 {
-        return Err(rule(
-            "only the delay symmetry is read back (no switch or switchdelay)",
-        ));
-    }
+    let others: Vec<_> = el("symmetry")
+        .filter(|n| {
+            !n.attribute("type")
+                .is_some_and(|t| t.eq_ignore_ascii_case("delay"))
+        })
+        .collect();
     let period = attr_f64(delays[0], "delay", None)?;
     if period < JML_MIN_EVENT_GAP_S {
         return Err(rule("the delay (loop time) must be at least 0.001 s"));
     }
     let perm = parse_perm(delays[0].attribute("pperm").unwrap_or(""), paths)?;
+    // at most one switchdelay, each juggler to itself with its hands swapped, whose
+    // path permutation squared is the delay's
+    let switch = match &others[..] {
+        [] => None,
+        [sd] if sd
+            .attribute("type")
+            .is_some_and(|t| t.eq_ignore_ascii_case("switchdelay")) =>
+        {
+            let jperm = sd.attribute("jperm").unwrap_or("");
+            let want: String = (1..=jugglers).map(|k| format!("({k},{k}*)")).collect();
+            if jperm.replace(' ', "") != want {
+                return Err(rule(format!(
+                    "a switchdelay with jperm \"{jperm}\" is not read back (only {want})"
+                )));
+            }
+            let sigma = parse_perm(sd.attribute("pperm").unwrap_or(""), paths)?;
+            if (0..paths).any(|p| sigma[sigma[p] as usize] != perm[p]) {
+                return Err(rule(
+                    "Switchdelay symmetry not compatible with delay symmetry",
+                ));
+            }
+            Some(sigma)
+        }
+        _ => {
+            return Err(rule(
+                "only a delay and at most one switchdelay symmetry are read back",
+            ))
+        }
+    };
     // the jugglers' frames from their positions (the first of each)
     let mut frames: Vec<Option<(f64, f64, f64)>> = vec![None; jugglers as usize];
     for p in el("position") {
@@ -872,6 +1001,9 @@ fn import_jml(text: &str) -> Result<Imported, ImportError> {
     }
     let mut trs: Vec<Tr> = Vec::new();
     let mut hand_times: HashMap<u8, Vec<f64>> = HashMap::new();
+    // the events as written: (t, juggler, hand, local x, y, z, transitions)
+    type Raw = (f64, u32, u32, f64, f64, f64, Vec<(bool, usize, String)>);
+    let mut raw: Vec<Raw> = Vec::new();
     for e in el("event") {
         let t = attr_f64(e, "t", None)?;
         let hand = e
@@ -894,21 +1026,7 @@ fn import_jml(text: &str) -> Result<Imported, ImportError> {
         if jn < 1 || jn > jugglers {
             return Err(rule("Juggler number is out of range"));
         }
-        let hand_ix = (2 * (jn - 1) + h) as u8;
-        let (lx, ly, lz) = (
-            attr_f64(e, "x", None)?,
-            attr_f64(e, "y", Some(0.0))?,
-            attr_f64(e, "z", Some(0.0))?,
-        );
-        // local to world: the body at the juggler's position, the hands 30 cm forward
-        let (ox, oy, a) = frames[(jn - 1) as usize].unwrap_or((0.0, 0.0, 0.0));
-        let (s, c) = a.to_radians().sin_cos();
-        let (gx, gy) = (ox + lx * c - (ly + 30.0) * s, oy + lx * s + (ly + 30.0) * c);
-        let at = [gx / 100.0, lz / 100.0, -gy / 100.0];
-        hand_times
-            .entry(hand_ix)
-            .or_default()
-            .push(t.rem_euclid(period));
+        let mut items = Vec::new();
         for tr in e.children().filter(|n| n.is_element()) {
             let name = tr.tag_name().name();
             if name == "holding" {
@@ -922,13 +1040,76 @@ fn import_jml(text: &str) -> Result<Imported, ImportError> {
             if p < 1.0 || p > paths as f64 || p.fract() != 0.0 {
                 return Err(rule("Path number is out of range"));
             }
+            let kind = tr.attribute("type").unwrap_or("toss").to_string();
+            items.push((name == "throw", p as usize - 1, kind));
+        }
+        raw.push((
+            t,
+            jn,
+            h,
+            attr_f64(e, "x", None)?,
+            attr_f64(e, "y", Some(0.0))?,
+            attr_f64(e, "z", Some(0.0))?,
+            items,
+        ));
+    }
+    // a switchdelay makes every event's image half a period later in the other hand,
+    // mirrored across its juggler, its paths mapped by σ
+    if let Some(sigma) = &switch {
+        let images: Vec<Raw> = raw
+            .iter()
+            .map(|(t, jn, h, x, y, z, items)| {
+                let items = items
+                    .iter()
+                    .map(|(th, p, k)| (*th, sigma[*p] as usize, k.clone()))
+                    .collect();
+                (t + 0.5 * period, *jn, 1 - h, -x, *y, *z, items)
+            })
+            .collect();
+        raw.extend(images);
+    }
+    let mut inverse = vec![0u32; paths];
+    for (k, &v) in perm.iter().enumerate() {
+        inverse[v as usize] = k as u32;
+    }
+    let mut powers_of: HashMap<i64, Vec<u32>> = HashMap::new();
+    for (t, jn, h, lx, ly, lz, items) in raw {
+        let hand_ix = (2 * (jn - 1) + h) as u8;
+        // local to world: the body at the juggler's position, the hands 30 cm forward
+        let (ox, oy, a) = frames[(jn - 1) as usize].unwrap_or((0.0, 0.0, 0.0));
+        let (s, c) = a.to_radians().sin_cos();
+        let (gx, gy) = (ox + lx * c - (ly + 30.0) * s, oy + lx * s + (ly + 30.0) * c);
+        let at = [gx / 100.0, lz / 100.0, -gy / 100.0];
+        // an event k periods on is the image of one in [0, P) whose paths are pperm^-k
+        let k = (t / period).floor();
+        if k.abs() > 1e6 {
+            return Err(rule(format!(
+                "an event at t = {t} s, beyond a million periods"
+            )));
+        }
+        let t0 = (t - k * period).clamp(0.0, period);
+        let t0 = if t0 >= period { 0.0 } else { t0 };
+        let ki = k as i64;
+        let power = powers_of
+            .entry(ki)
+            .or_insert_with(|| {
+                if ki >= 0 {
+                    perm_power(&inverse, ki as u64)
+                } else {
+                    perm_power(&perm, ki.unsigned_abs())
+                }
+            })
+            .clone();
+        let back = |p: usize| power[p] as usize;
+        hand_times.entry(hand_ix).or_default().push(t0);
+        for (throw, p, kind) in items {
             trs.push(Tr {
-                t: t.rem_euclid(period),
+                t: t0,
                 hand: hand_ix,
-                throw: name == "throw",
-                path: p as usize - 1,
+                throw,
+                path: back(p),
                 at,
-                kind: tr.attribute("type").unwrap_or("toss").to_string(),
+                kind,
             });
         }
     }
@@ -1030,6 +1211,20 @@ fn import_jml(text: &str) -> Result<Imported, ImportError> {
         perm,
         throws,
     })
+}
+
+/// `perm` applied `k` times, by squaring.
+fn perm_power(perm: &[u32], mut k: u64) -> Vec<u32> {
+    let mut out: Vec<u32> = (0..perm.len() as u32).collect();
+    let mut base = perm.to_vec();
+    while k > 0 {
+        if k & 1 == 1 {
+            out = out.iter().map(|&x| base[x as usize]).collect();
+        }
+        base = base.iter().map(|&x| base[x as usize]).collect();
+        k >>= 1;
+    }
+    out
 }
 
 fn gcd(a: usize, b: usize) -> usize {
