@@ -248,7 +248,7 @@ def test_export_and_import_round_trip(tmp_path):
     p = tmp_path / "p.jml"
     p.write_text(jml)
     assert len(cj.import_pattern(p)["throws"]) == 6
-    p.write_text(jml.replace('<catch path="1"/>', ""))
+    p.write_text(jml.replace('<catch path="2"/>', "", 1))
     with pytest.raises(cj.CascadeError, match="uccessive"):
         cj.import_pattern(p)
     with pytest.raises(cj.CascadeError, match="0.001 s"):
