@@ -3,12 +3,10 @@
 
 use crate::model_flags::ModelFlags;
 use crate::outln;
-use crate::output::{check_write, stdout_writer, Sink};
-use crate::siteswap::{juggle_error, JuggleFlags};
+use crate::output::{check_write, Sink};
+use crate::siteswap::{planned, JuggleFlags};
 use crate::UserError;
 use cascade::pattern::export::{self, Imported};
-use cascade::pattern::juggle::Juggle;
-use cascade::pattern::siteswap::ValidSiteswap;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
@@ -71,15 +69,11 @@ pub enum Format {
 
 /// The file's text (the one library call of `cascade export`).
 pub fn export_text(a: &ExportArgs) -> Result<String, UserError> {
-    let siteswap = ValidSiteswap::parse(&a.pattern)?;
     let mut flags = a.juggle.clone();
     if flags.dwell.is_none() && flags.dwell_ratio.is_none() {
         flags.dwell_ratio = Some(EXPORT_DWELL_RATIO);
     }
-    let (timing, hands) = flags.timing_and_hands()?;
-    let model = a.model.model()?;
-    let juggle =
-        Juggle::new(siteswap, timing, hands, model).map_err(|e| juggle_error(e, &timing))?;
+    let juggle = planned(&a.pattern, &flags, &a.model)?;
     let title = a.title.clone().unwrap_or_else(|| a.pattern.clone());
     Ok(match a.format {
         Format::Jml => export::jml(&juggle, &title)?,
@@ -89,10 +83,7 @@ pub fn export_text(a: &ExportArgs) -> Result<String, UserError> {
 
 pub fn run_export(a: ExportArgs) -> Result<(), UserError> {
     let text = export_text(&a)?;
-    let mut sink = match &a.output {
-        Some(path) => Sink::open(path)?,
-        None => Sink::Stdout(stdout_writer()),
-    };
+    let mut sink = Sink::output(a.output.as_deref())?;
     check_write(sink.writer().write_all(text.as_bytes()))?;
     sink.finish()
 }

@@ -305,6 +305,14 @@ impl Sink {
         }
     }
 
+    /// A command's `--output`: the file when given (whole or not at all), else stdout.
+    pub fn output(path: Option<&Path>) -> Result<Self, UserError> {
+        match path {
+            Some(p) => Self::open(p),
+            None => Ok(Sink::Stdout(stdout_writer())),
+        }
+    }
+
     /// The writer.
     pub fn writer(&mut self) -> &mut (dyn Write + Send) {
         match self {

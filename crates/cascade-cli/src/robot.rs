@@ -2,13 +2,11 @@
 
 use crate::flags::named;
 use crate::model_flags::ModelFlags;
-use crate::output::{check_write, stdout_writer, Sink};
-use crate::siteswap::{juggle_error, JuggleFlags};
+use crate::output::{check_write, Sink};
+use crate::siteswap::{planned, JuggleFlags};
 use crate::UserError;
 use cascade::param::Param;
-use cascade::pattern::juggle::Juggle;
 use cascade::pattern::robot::{RobotTable, DEFAULT_REACH_M};
-use cascade::pattern::siteswap::ValidSiteswap;
 use clap::{Args, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
@@ -82,11 +80,7 @@ pub enum Format {
 
 /// The table the flags ask for (the one library call of `cascade robot`).
 pub fn table(a: &RobotArgs) -> Result<RobotTable, UserError> {
-    let siteswap = ValidSiteswap::parse(&a.pattern)?;
-    let (timing, hands) = a.juggle.timing_and_hands()?;
-    let model = a.model.model()?;
-    let juggle =
-        Juggle::new(siteswap, timing, hands, model).map_err(|e| juggle_error(e, &timing))?;
+    let juggle = planned(&a.pattern, &a.juggle, &a.model)?;
     juggle.robot_table(a.reach, a.cycles).map_err(|e| {
         named(
             e,
@@ -111,10 +105,7 @@ pub fn write(t: &RobotTable, format: Format, mut w: impl Write) -> std::io::Resu
 
 pub fn run(a: RobotArgs) -> Result<(), UserError> {
     let t = table(&a)?;
-    let mut sink = match &a.output {
-        Some(path) => Sink::open(path)?,
-        None => Sink::Stdout(stdout_writer()),
-    };
+    let mut sink = Sink::output(a.output.as_deref())?;
     check_write(write(&t, a.format, sink.writer()))?;
     sink.finish()
 }

@@ -190,11 +190,7 @@ pub fn run_pattern(a: PatternArgs) -> Result<(), UserError> {
 
 /// The report the flags ask for (the one library call of `cascade pattern`).
 pub fn pattern_report(a: &PatternArgs) -> Result<PatternReport, UserError> {
-    let siteswap = ValidSiteswap::parse(&a.pattern)?;
-    let (timing, hands) = a.juggle.timing_and_hands()?;
-    let model = a.model.model()?;
-    let juggle =
-        Juggle::new(siteswap, timing, hands, model).map_err(|e| juggle_error(e, &timing))?;
+    let juggle = planned(&a.pattern, &a.juggle, &a.model)?;
     let mut report = juggle
         .report()
         .periods(a.periods)
@@ -209,6 +205,19 @@ pub fn pattern_report(a: &PatternArgs) -> Result<PatternReport, UserError> {
         e => named(e, &[(Param::SampleStep, "--sample-step")]),
     })?;
     Ok(report)
+}
+
+/// `pattern` planned with the timing, hands and model the flags give (errors name them):
+/// what `pattern`, `robot` and `export` start from.
+pub fn planned(
+    pattern: &str,
+    flags: &JuggleFlags,
+    model: &ModelFlags,
+) -> Result<Juggle, UserError> {
+    let siteswap = ValidSiteswap::parse(pattern)?;
+    let (timing, hands) = flags.timing_and_hands()?;
+    let model = model.model()?;
+    Juggle::new(siteswap, timing, hands, model).map_err(|e| juggle_error(e, &timing))
 }
 
 /// The text of `cascade pattern`.
