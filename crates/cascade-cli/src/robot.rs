@@ -31,8 +31,11 @@ use std::path::PathBuf;
 /// A release-time error is the Monte Carlo's: the same launch, earlier or later.
 ///
 /// Examples: cascade robot 3 --beat 0.25 --dwell-ratio 0.3 --cycles 4;
-/// cascade robot 531 --beat 0.25 --quadratic-drag 0.0078 --reach 0.02 --format json --output 531.json;
-/// cascade robot '<3p|3p>' --beat 0.3 --passing-distance 2 --cycles 2
+/// cascade robot 531 --beat 0.25 --dwell-ratio 0.3 --quadratic-drag 0.0078 --reach 0.02 --format json --output 531.json;
+/// cascade robot '<3p|3p>' --beat 0.3 --dwell-ratio 0.4 --passing-distance 2 --cycles 2
+///
+/// Without --dwell or --dwell-ratio the dwell is 0: a hand then catches as it throws,
+/// its windows close, and every margin is 0.
 #[derive(Args, Debug)]
 #[command(verbatim_doc_comment)]
 pub struct RobotArgs {
