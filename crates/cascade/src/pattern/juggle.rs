@@ -1064,6 +1064,21 @@ impl<M: FlightModel> Juggle<M> {
         &self.space
     }
 
+    /// The release lead of the throws from each (beat within the hand period, hand)
+    /// slot, s: the most of its throws' ([`Timing::release_lead_s`]); a ball caught there
+    /// is held until then.
+    pub(crate) fn slot_leads(&self) -> std::collections::HashMap<(u64, u8), f64> {
+        let mut leads = std::collections::HashMap::new();
+        for p in self.siteswap.placed_throws().iter().filter(|p| p.value > 0) {
+            let lead = self.timing.release_lead_s(p.value);
+            let e = leads
+                .entry((p.beat, hand_index(p.juggler, p.hand)))
+                .or_insert(0.0);
+            *e = f64::max(*e, lead);
+        }
+        leads
+    }
+
     /// Flies every ball from t = 0 for `duration_s` (> 0, [`Param::Duration`]), sampling
     /// every `dt_s` (> 0, [`Param::SampleStep`]).
     pub fn simulate(&self, duration_s: f64, dt_s: f64) -> Result<Simulation, JuggleError> {
@@ -1146,15 +1161,7 @@ impl<M: FlightModel> Juggle<M> {
             tables.push(Some(table));
         }
         let scoop = self.hands.scoop_depth_m;
-        // the release lead of the throws from each (beat, hand) slot
-        let mut leads: std::collections::HashMap<(u64, u8), f64> = std::collections::HashMap::new();
-        for p in placed.iter().filter(|p| p.value > 0) {
-            let lead = self.timing.release_lead_s(p.value);
-            let e = leads
-                .entry((p.beat, hand_index(p.juggler, p.hand)))
-                .or_insert(0.0);
-            *e = e.max(lead);
-        }
+        let leads = self.slot_leads();
         for rep in 0..(reps_before + reps_after) {
             let base = first_beat + (rep * hp) as i64;
             for (i, p) in placed.iter().enumerate() {

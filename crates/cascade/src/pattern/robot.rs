@@ -561,15 +561,12 @@ impl<M: FlightModel> Juggle<M> {
         let tol = 1e-9 * period;
         let placed = ss.placed_throws();
         let space = self.space();
-        // the release lead of each (beat, hand) slot: a ball is held until its slot throws
-        let mut leads: HashMap<(u64, u8), f64> = HashMap::new();
+        // a ball is held until its slot throws
+        let leads = self.slot_leads();
         let mut releases: HashMap<u8, Vec<f64>> = HashMap::new();
         let mut catches: HashMap<u8, Vec<f64>> = HashMap::new();
         for (p, plan) in placed.iter().zip(self.plans()).filter(|(p, _)| p.value > 0) {
-            let lead = timing.release_lead_s(p.value);
-            let e = leads.entry((p.beat, plan.hand)).or_insert(0.0);
-            *e = e.max(lead);
-            let r = p.beat as f64 * b - lead;
+            let r = p.beat as f64 * b - timing.release_lead_s(p.value);
             releases.entry(plan.hand).or_default().push(r);
             catches
                 .entry(plan.catch_hand)
