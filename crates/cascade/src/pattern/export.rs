@@ -473,13 +473,8 @@ fn switch_symmetry(
             break;
         }
     }
-    let total = sigma.iter().all(|&q| (q as usize) < n);
-    let mut seen = vec![false; n];
-    let bijective = total
-        && sigma
-            .iter()
-            .all(|&q| !std::mem::replace(&mut seen[q as usize], true));
-    let squares = bijective && (0..n).all(|p| sigma[sigma[p] as usize] == delay_perm[p]);
+    let squares =
+        is_permutation(&sigma, n) && (0..n).all(|p| sigma[sigma[p] as usize] == delay_perm[p]);
     squares.then_some((sigma, half))
 }
 
@@ -825,13 +820,18 @@ fn parse_perm(s: &str, n: usize) -> Result<Vec<u32>, ImportError> {
             }
         }
     }
-    let mut hit = vec![false; n];
-    for &v in &perm {
-        if std::mem::replace(&mut hit[v as usize], true) {
-            return Err(bad("not one-to-one"));
-        }
+    if !is_permutation(&perm, n) {
+        return Err(bad("not one-to-one"));
     }
     Ok(perm)
+}
+
+/// Whether `p` maps 0..n one-to-one onto 0..n.
+fn is_permutation(p: &[u32], n: usize) -> bool {
+    let mut hit = vec![false; n];
+    p.len() == n
+        && p.iter()
+            .all(|&v| (v as usize) < n && !std::mem::replace(&mut hit[v as usize], true))
 }
 
 fn attr_f64(node: roxmltree::Node, name: &str, default: Option<f64>) -> Result<f64, ImportError> {
@@ -1252,17 +1252,7 @@ fn import_jif(text: &str) -> Result<Imported, ImportError> {
     }
     let beat = 1.0 / (PASSIST_BEATS_PER_S * jif.time_stretch_factor);
     let rep = &jif.repetition;
-    if rep.prop_permutation.len() != props as usize
-        || parse_perm(
-            &rep.prop_permutation
-                .iter()
-                .map(|p| (p + 1).to_string())
-                .collect::<Vec<_>>()
-                .join(","),
-            props as usize,
-        )
-        .is_err()
-    {
+    if props == 0 || !is_permutation(&rep.prop_permutation, props as usize) {
         return Err(rule(
             "repetition.propPermutation is not a permutation of the props",
         ));
