@@ -20,11 +20,17 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 /// the ground state (the balls landing as early as possible), --excited the others.
 /// --sync lists synchronous patterns ((4,2x)... with even periods), --multiplex K lets a
 /// hand throw up to K balls at once, --jugglers J lists passing patterns (<3p|3p>...).
-/// --include and --exclude are regular expressions over the pattern's text (each may be
-/// given several times: all includes must match, no exclude may). Patterns are printed
-/// as they are found, one per line; --count prints only their number, --json one object
-/// {"count": N, "patterns": [...]} (at most 1000000 patterns: use --limit or --count
-/// beyond). A search has at most 2000000 states.
+/// With --multiplex, as in Juggling Lab, a hand catches balls together only from one
+/// multiplexed throw (holds aside): --simultaneous-catches lifts that; --no-clusters
+/// and --true-multiplex narrow the list further. With --jugglers, relabellings of the
+/// jugglers are listed once (--juggler-permutations lists them all) and --connected
+/// keeps the patterns in which every juggler is linked to the others by passes.
+/// --include and --exclude are regular expressions over the pattern's text, written as
+/// in Juggling Lab: [ ] ( ) | are plain characters (--exclude '[' drops multiplex);
+/// each may be given several times: all includes must match, no exclude may.
+/// Patterns are printed as they are found, one per line; --count prints only their
+/// number, --json one object {"count": N, "patterns": [...]} (at most 1000000
+/// patterns: use --limit or --count beyond). A search has at most 2000000 states.
 ///
 /// Examples: cascade generate --balls 3 --max-throw 5 --period 3;
 /// cascade generate --balls 5 --max-throw 7 --prime --count;
@@ -69,11 +75,43 @@ pub struct GenerateArgs {
     #[arg(long, value_name = "J", default_value_t = 1)]
     pub jugglers: u32,
 
-    /// Keep only patterns matching this regular expression (repeatable).
+    /// With --multiplex: let a hand catch balls from different throws at once (squeeze
+    /// catches). By default, as in Juggling Lab, the balls a hand catches together
+    /// (holds, 2s back into the same hand, aside) come from one multiplexed throw.
+    #[arg(long)]
+    pub simultaneous_catches: bool,
+
+    /// With --multiplex: no clustered throws (two balls of one multiplex with the same
+    /// value to the same hand, as in [33]).
+    #[arg(long)]
+    pub no_clusters: bool,
+
+    /// With --multiplex: only patterns with a multiplexed throw that holds no ball (no
+    /// 2 back into the same hand inside its brackets).
+    #[arg(long)]
+    pub true_multiplex: bool,
+
+    /// With --jugglers: only patterns in which every juggler's throws reach juggler 1,
+    /// directly or through the others.
+    #[arg(long)]
+    pub connected: bool,
+
+    /// With --jugglers: list every relabelling of the jugglers. By default, as in
+    /// Juggling Lab, a pattern is kept when each juggler's throws outrank the next
+    /// juggler's by Juggling Lab's score (greater throws first, then crossings, then
+    /// passes), so <4p 3|3 4p>-type relabellings are listed once (ties keep both).
+    #[arg(long)]
+    pub juggler_permutations: bool,
+
+    /// Keep only patterns whose text contains a match of this regular expression
+    /// (repeatable). As in Juggling Lab, [ ] ( ) | stand for themselves, so siteswap
+    /// text is written as it is ('[33]', '<3p|'); write \( \[ \| for their
+    /// regular-expression meaning. ^ and $ anchor at the pattern's ends.
     #[arg(long, value_name = "REGEX")]
     pub include: Vec<String>,
 
-    /// Drop patterns matching this regular expression (repeatable).
+    /// Drop patterns whose text contains a match of this regular expression
+    /// (repeatable; written as for --include).
     #[arg(long, value_name = "REGEX")]
     pub exclude: Vec<String>,
 
@@ -115,6 +153,11 @@ pub fn spec(a: &GenerateArgs) -> GenerateSpec {
         .multiplex(a.multiplex)
         .jugglers(a.jugglers)
         .rotations(a.rotations)
+        .simultaneous_catches(a.simultaneous_catches)
+        .clusters(!a.no_clusters)
+        .true_multiplex(a.true_multiplex)
+        .connected(a.connected)
+        .juggler_permutations(a.juggler_permutations)
         .ground(if a.ground {
             Ground::Ground
         } else if a.excited {

@@ -207,6 +207,103 @@ fn generate_lists_counts_and_refuses() {
     }
 }
 
+/// Juggling Lab's generator tests (SiteswapGeneratorTest.kt) through the binary, its
+/// flags written as ours: the counts it asserts. Exact.
+#[test]
+fn generate_matches_juggling_labs_tests() {
+    let count = |args: &[&str]| -> u64 {
+        let mut a = vec!["generate", "--count"];
+        a.extend(args);
+        let out = cascade(&a);
+        assert_eq!(out.status.code(), Some(0), "{a:?}: {}", stderr(&out));
+        stdout(&out).trim().parse().unwrap()
+    };
+    let mp = [
+        "--balls",
+        "5",
+        "--max-throw",
+        "5",
+        "--period",
+        "3",
+        "--multiplex",
+        "2",
+    ];
+    for (args, want) in [
+        (
+            vec!["--balls", "3", "--max-throw", "5", "--period", "6"],
+            55,
+        ),
+        (vec!["--balls", "5", "--max-throw", "7", "--prime"], 337),
+        (
+            vec![
+                "--balls",
+                "4",
+                "--max-throw",
+                "24",
+                "--period",
+                "6",
+                "--prime",
+            ],
+            1663,
+        ),
+        (
+            vec![
+                "--balls",
+                "4",
+                "--max-throw",
+                "12",
+                "--period",
+                "3",
+                "--rotations",
+            ],
+            5u64.pow(3) - 4u64.pow(3),
+        ),
+        (
+            vec![
+                "--balls",
+                "5",
+                "--max-throw",
+                "3",
+                "--period",
+                "4",
+                "--jugglers",
+                "2",
+                "--connected",
+                "--exclude",
+                "<3p|.*>",
+            ],
+            7,
+        ),
+        (
+            vec!["--balls", "5", "--max-throw", "7", "--period", "4"],
+            17,
+        ),
+        (
+            vec![
+                "--balls",
+                "5",
+                "--max-throw",
+                "7",
+                "--period",
+                "4",
+                "--multiplex",
+                "2",
+                "--exclude",
+                "[",
+            ],
+            17,
+        ),
+        (mp.to_vec(), 23),
+        ([&mp[..], &["--true-multiplex"]].concat(), 16),
+        (
+            [&mp[..], &["--true-multiplex", "--no-clusters"]].concat(),
+            5,
+        ),
+    ] {
+        assert_eq!(count(&args), want, "{args:?}");
+    }
+}
+
 #[test]
 fn transition_between_two_patterns() {
     let v = json(&cascade(&["transition", "3", "51", "--json"]));

@@ -352,10 +352,251 @@ fn bad_settings_say_why() {
     let e = generate(&GenerateSpec::new(12, 35).period(3, 3), false, None).unwrap_err();
     assert!(matches!(e, GenerateError::TooManyStates { .. }), "{e}");
     let e = generate(
-        &GenerateSpec::new(3, 5).period(3, 3).include("("),
+        &GenerateSpec::new(3, 5).period(3, 3).include("\\("),
         false,
         None,
     )
     .unwrap_err();
     assert!(matches!(e, GenerateError::BadRegex { .. }), "{e}");
+}
+
+/// Juggling Lab's own generator tests (SiteswapGeneratorTest.kt, jkboyce/jugglinglab @
+/// 0d854eb5): the counts it asserts, with its flags written as ours. Exact counts.
+#[test]
+fn juggling_labs_generator_tests() {
+    // "3 5 6 -se -f": 55 patterns, 444042 among them
+    let g = generate(&GenerateSpec::new(3, 5).period(6, 6), false, None).unwrap();
+    assert_eq!(g.count, 55);
+    assert!(g.patterns.iter().any(|p| p == "444042"));
+    // "4 12 3 -f -rot -se" and "5 25 5 ...": (b+1)^p − b^p
+    let rot = |b: u32, p: u32| {
+        count(
+            &GenerateSpec::new(b, b * p)
+                .period(p as u64, p as u64)
+                .rotations(true),
+        )
+    };
+    assert_eq!(rot(4, 3), 5u64.pow(3) - 4u64.pow(3));
+    assert_eq!(rot(5, 5), 6u64.pow(5) - 5u64.pow(5));
+    // "5 7 - -prime -se": 337, the longest 777717077717707740 (period 18)
+    let g = generate(&GenerateSpec::new(5, 7).prime(true), false, None).unwrap();
+    assert_eq!(g.count, 337);
+    let longest = "777717077717707740";
+    let twice = format!("{longest}{longest}");
+    assert!(g
+        .patterns
+        .iter()
+        .any(|p| p.len() == longest.len() && twice.contains(p.as_str())));
+    assert!(g.patterns.iter().all(|p| p.len() <= longest.len()));
+    // "4 24 6 -prime -se": 1663 (Juggling Lab checked it against jprime)
+    assert_eq!(
+        count(&GenerateSpec::new(4, 24).period(6, 6).prime(true)),
+        1663
+    );
+    // "5 3 4 -j 2 -f -cp -x <3p|.*>": 7
+    assert_eq!(
+        count(
+            &GenerateSpec::new(5, 3)
+                .period(4, 4)
+                .jugglers(2)
+                .connected(true)
+                .exclude("<3p|.*>")
+        ),
+        7
+    );
+    // "5 7 4 -f" and "5 7 4 -m 2 -f -x [": 17 both
+    assert_eq!(count(&GenerateSpec::new(5, 7).period(4, 4)), 17);
+    assert_eq!(
+        count(
+            &GenerateSpec::new(5, 7)
+                .period(4, 4)
+                .multiplex(2)
+                .exclude("[")
+        ),
+        17
+    );
+    // "5 5 3 -m 2 -f" 23, with -mt 16, with -mt -mc 5
+    let mp = GenerateSpec::new(5, 5).period(3, 3).multiplex(2);
+    assert_eq!(count(&mp), 23);
+    assert_eq!(count(&mp.clone().true_multiplex(true)), 16);
+    assert_eq!(count(&mp.true_multiplex(true).clusters(false)), 5);
+}
+
+/// One beat of a multiplex pattern: the values thrown, greatest first (empty: a 0).
+type Beat = Vec<u32>;
+
+/// Brute force over every sequence of multisets (at most `k` throws of 1..=h per beat),
+/// by the landing count at each beat; with `filter`, a hand catches together only balls
+/// of one throw (a 2 is a hold and does not count). Returns, by balls, the rotation
+/// classes (as their greatest rotation).
+fn brute_multiplex(h: u32, p: usize, k: usize, filter: bool) -> HashMap<u32, HashSet<Vec<Beat>>> {
+    let mut options: Vec<Beat> = vec![vec![]];
+    fn rec(h: u32, k: usize, from: u32, cur: &mut Beat, out: &mut Vec<Beat>) {
+        if cur.len() == k {
+            return;
+        }
+        for v in (1..=from).rev() {
+            cur.push(v);
+            out.push(cur.clone());
+            rec(h, k, v, cur, out);
+            cur.pop();
+        }
+    }
+    rec(h, k, h, &mut vec![], &mut options);
+    let mut out: HashMap<u32, HashSet<Vec<Beat>>> = HashMap::new();
+    let mut idx = vec![0usize; p];
+    loop {
+        let seq: Vec<Beat> = idx.iter().map(|&i| options[i].clone()).collect();
+        let mut landing = vec![0usize; p];
+        let mut source: Vec<HashSet<(usize, u32)>> = vec![HashSet::new(); p];
+        for (i, b) in seq.iter().enumerate() {
+            for &v in b {
+                let j = (i + v as usize) % p;
+                landing[j] += 1;
+                if v != 2 {
+                    source[j].insert((i, v));
+                }
+            }
+        }
+        let ok = (0..p).all(|j| landing[j] == seq[j].len())
+            && (!filter || source.iter().all(|s| s.len() <= 1));
+        if ok {
+            let sum: u32 = seq.iter().flatten().sum();
+            let best = (0..p)
+                .map(|r| (0..p).map(|i| seq[(i + r) % p].clone()).collect::<Vec<_>>())
+                .max()
+                .unwrap();
+            out.entry(sum / p as u32).or_default().insert(best);
+        }
+        let mut i = 0;
+        loop {
+            if i == p {
+                return out;
+            }
+            idx[i] += 1;
+            if idx[i] < options.len() {
+                break;
+            }
+            idx[i] = 0;
+            i += 1;
+        }
+    }
+}
+
+/// Reads generated multiplex text ("[43]41", "[22]0") into beats.
+fn beats(text: &str) -> Vec<Beat> {
+    let mut out = Vec::new();
+    let mut group: Option<Beat> = None;
+    for c in text.chars() {
+        match c {
+            '[' => group = Some(Vec::new()),
+            ']' => {
+                let mut g = group.take().unwrap();
+                g.sort_unstable_by(|a, b| b.cmp(a));
+                out.push(g);
+            }
+            d => {
+                let v = d.to_digit(36).unwrap();
+                match &mut group {
+                    Some(g) => g.push(v),
+                    None => out.push(if v == 0 { vec![] } else { vec![v] }),
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Multiplex listings against brute force for every B ≤ 4, H ≤ 5, P ≤ 4 with two
+/// throws at once, with Juggling Lab's catch filter and without it: the same rotation
+/// classes, each listed once. Exact.
+#[test]
+fn multiplex_counts_equal_brute_force() {
+    for h in 1..=5u32 {
+        for p in 1..=4usize {
+            for filter in [true, false] {
+                let bf = brute_multiplex(h, p, 2, filter);
+                for b in 0..=4u32 {
+                    let want = bf.get(&b).cloned().unwrap_or_default();
+                    let spec = GenerateSpec::new(b, h)
+                        .period(p as u64, p as u64)
+                        .multiplex(2)
+                        .simultaneous_catches(!filter);
+                    let g = generate(&spec, false, None).unwrap();
+                    let got: HashSet<Vec<Beat>> = g
+                        .patterns
+                        .iter()
+                        .map(|t| {
+                            let s = beats(t);
+                            (0..p)
+                                .map(|r| (0..p).map(|i| s[(i + r) % p].clone()).collect::<Vec<_>>())
+                                .max()
+                                .unwrap()
+                        })
+                        .collect();
+                    assert_eq!(got.len() as u64, g.count, "{spec:?}: listed twice");
+                    assert_eq!(got, want, "{spec:?}");
+                }
+            }
+        }
+    }
+}
+
+/// Passing: the default list holds one labelling of every pattern that
+/// --juggler-permutations lists (up to rotation and swapping the two jugglers), and
+/// --connected drops exactly the patterns in which a juggler never passes.
+#[test]
+fn juggler_relabellings_are_listed_once() {
+    let swap = |t: &str| -> String {
+        // "<a|b><c|d>" → "<b|a><d|c>"
+        t.split('>')
+            .filter(|s| !s.is_empty())
+            .map(|beat| {
+                let (a, b) = beat.trim_start_matches('<').split_once('|').unwrap();
+                format!("<{b}|{a}>")
+            })
+            .collect()
+    };
+    // every rotation of a pattern, beat by beat
+    let class = |t: &str| -> Vec<String> {
+        assert!(ValidSiteswap::parse(t).is_ok(), "{t}");
+        let beats: Vec<String> = t.split_inclusive('>').map(String::from).collect();
+        let n = beats.len();
+        (0..n)
+            .map(|r| (0..n).map(|i| beats[(i + r) % n].clone()).collect())
+            .collect()
+    };
+    for (balls, h, p) in [(6u32, 4u32, 2u64), (5, 4, 3), (7, 5, 2), (4, 3, 3)] {
+        let spec = GenerateSpec::new(balls, h).period(p, p).jugglers(2);
+        let all = generate(&spec.clone().juggler_permutations(true), false, None).unwrap();
+        let some = generate(&spec.clone(), false, None).unwrap();
+        assert!(some.count < all.count, "{spec:?}");
+        let all_set: HashSet<&String> = all.patterns.iter().collect();
+        assert!(some.patterns.iter().all(|t| all_set.contains(t)));
+        let kept: HashSet<String> = some.patterns.iter().flat_map(|t| class(t)).collect();
+        for t in &all.patterns {
+            let sw = swap(t);
+            assert!(
+                kept.contains(t) || kept.contains(&sw),
+                "{spec:?}: {t} and {sw} both dropped"
+            );
+        }
+        let connected = generate(
+            &spec.clone().juggler_permutations(true).connected(true),
+            false,
+            None,
+        )
+        .unwrap();
+        // two jugglers are linked when both pass
+        let passes = all.patterns.iter().filter(|t| {
+            let (mut a, mut b) = (false, false);
+            for beat in t.split('>').filter(|s| !s.is_empty()) {
+                let (x, y) = beat.trim_start_matches('<').split_once('|').unwrap();
+                a |= x.contains('p');
+                b |= y.contains('p');
+            }
+            a && b
+        });
+        assert_eq!(connected.count, passes.count() as u64, "{spec:?}");
+    }
 }

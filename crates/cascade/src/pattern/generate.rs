@@ -95,6 +95,24 @@ pub struct GenerateSpec {
     pub rotations: bool,
     /// Stop after this many patterns.
     pub limit: Option<u64>,
+    /// Let a hand catch balls from different throws at once (Juggling Lab's `-mf`). Off,
+    /// as in Juggling Lab: apart from holds (a 2 back into the same hand), the balls a
+    /// hand catches together come from one multiplexed throw (a cluster such as [33]).
+    pub simultaneous_catches: bool,
+    /// Allow clusters: one multiplexed throw sending two balls with the same value to the
+    /// same hand ([33]). On, as in Juggling Lab (`-mc` turns it off).
+    pub clusters: bool,
+    /// Only patterns with a multiplexed throw that holds no ball (no 2 back into the same
+    /// hand inside its brackets): Juggling Lab's "true multiplexing" (`-mt`).
+    pub true_multiplex: bool,
+    /// Passing: only patterns in which every juggler's throws reach juggler 1 through
+    /// the others (Juggling Lab's `-cp`).
+    pub connected: bool,
+    /// Passing: list every relabelling of the jugglers (Juggling Lab's `-jp`). Off, as in
+    /// Juggling Lab: a pattern is kept only when each juggler's throws outrank the next
+    /// juggler's by Juggling Lab's score (so <3p|3p><3|4p><3|3>-type relabellings are
+    /// listed once; ties keep both).
+    pub juggler_permutations: bool,
 }
 
 impl GenerateSpec {
@@ -115,6 +133,11 @@ impl GenerateSpec {
             exclude: Vec::new(),
             rotations: false,
             limit: None,
+            simultaneous_catches: false,
+            clusters: true,
+            true_multiplex: false,
+            connected: false,
+            juggler_permutations: false,
         }
     }
 
@@ -164,6 +187,36 @@ impl GenerateSpec {
     /// Stop after `n` patterns.
     pub fn limit(mut self, n: u64) -> Self {
         self.limit = Some(n);
+        self
+    }
+
+    /// Let a hand catch balls from different throws at once.
+    pub fn simultaneous_catches(mut self, on: bool) -> Self {
+        self.simultaneous_catches = on;
+        self
+    }
+
+    /// Allow clustered throws ([33]).
+    pub fn clusters(mut self, on: bool) -> Self {
+        self.clusters = on;
+        self
+    }
+
+    /// Only patterns with a multiplex that holds no ball.
+    pub fn true_multiplex(mut self, on: bool) -> Self {
+        self.true_multiplex = on;
+        self
+    }
+
+    /// Only connected passing patterns.
+    pub fn connected(mut self, on: bool) -> Self {
+        self.connected = on;
+        self
+    }
+
+    /// Every relabelling of the jugglers.
+    pub fn juggler_permutations(mut self, on: bool) -> Self {
+        self.juggler_permutations = on;
         self
     }
 
@@ -282,6 +335,19 @@ struct Rhythm {
 }
 
 type State = u128;
+
+/// One throw of a walk.
+#[derive(Clone, Copy, Debug)]
+struct Thrown {
+    /// The step it is thrown at.
+    step: usize,
+    /// The throwing slot.
+    from: u32,
+    /// Steps in the air.
+    steps: u32,
+    /// The landing slot.
+    to: u32,
+}
 
 impl Rhythm {
     fn cells(&self) -> u32 {
@@ -417,6 +483,28 @@ impl Rhythm {
             self.fill(slot, counts, targets, i, self.add(s, t), key, out);
             key.pop();
         }
+    }
+
+    /// The throws of a walk, step by step and slot by slot.
+    fn throws(&self, keys: &[Vec<u16>]) -> Vec<Thrown> {
+        let mut out = Vec::new();
+        for (step, key) in keys.iter().enumerate() {
+            let mut from = 0u32;
+            for &k in key {
+                if k == 0 {
+                    from += 1;
+                    continue;
+                }
+                let k = k as u32 - 1;
+                out.push(Thrown {
+                    step,
+                    from,
+                    steps: k / self.slots + 1,
+                    to: k % self.slots,
+                });
+            }
+        }
+        out
     }
 
     /// The text of one move from its key.
@@ -581,7 +669,7 @@ fn search(spec: &GenerateSpec) -> Result<Search<'_>, GenerateError> {
     let compile = |list: &[String]| -> Result<Vec<Regex>, GenerateError> {
         list.iter()
             .map(|p| {
-                Regex::new(p).map_err(|e| GenerateError::BadRegex {
+                Regex::new(&siteswap_regex(p)).map_err(|e| GenerateError::BadRegex {
                     pattern: p.clone(),
                     message: e.to_string(),
                 })
@@ -598,6 +686,33 @@ fn search(spec: &GenerateSpec) -> Result<Search<'_>, GenerateError> {
     })
 }
 
+/// A filter term as Juggling Lab reads it: `[ ] ( ) |` stand for themselves (so that
+/// siteswap text such as `[33]` or `<3p|3p>` can be written as it is) and their
+/// regular-expression meaning is written with a backslash (`\(`, `\|`); every other
+/// character is the regular expression's own.
+pub fn siteswap_regex(term: &str) -> String {
+    let mut out = String::with_capacity(term.len() + 8);
+    let mut chars = term.chars();
+    while let Some(c) = chars.next() {
+        match c {
+            '\\' => match chars.next() {
+                Some(n) if "[]()|".contains(n) => out.push(n),
+                Some(n) => {
+                    out.push('\\');
+                    out.push(n);
+                }
+                None => out.push('\\'),
+            },
+            '[' | ']' | '(' | ')' | '|' => {
+                out.push('\\');
+                out.push(c);
+            }
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
 /// The walk under construction.
 struct Walk {
     keys: Vec<Vec<u16>>,
@@ -610,6 +725,88 @@ impl Search<'_> {
     fn keep(&self, text: &str) -> bool {
         self.include.iter().all(|re| re.is_match(text))
             && !self.exclude.iter().any(|re| re.is_match(text))
+    }
+
+    /// Juggling Lab's filters on a closed walk (`keys`, one per step): simultaneous
+    /// catches, clusters, true multiplexing, connected and juggler-permuted passing.
+    fn filters_pass(&self, keys: &[Vec<u16>]) -> bool {
+        let (r, spec) = (&self.r, self.spec);
+        let throws = r.throws(keys);
+        let p = keys.len();
+        let hold = |t: &Thrown| t.steps * r.beat == 2 && t.to == t.from;
+        if spec.multiplex > 1 && !spec.simultaneous_catches {
+            // per landing (step of the period, slot): the one throw its non-holds come from
+            let mut source: Vec<Option<(usize, u32, u32)>> = vec![None; p * r.slots as usize];
+            for t in throws.iter().filter(|t| !hold(t)) {
+                let at = ((t.step + t.steps as usize) % p) * r.slots as usize + t.to as usize;
+                let me = (t.step, t.from, t.steps);
+                match source[at] {
+                    None => source[at] = Some(me),
+                    Some(other) if other == me => {}
+                    Some(_) => return false,
+                }
+            }
+        }
+        // the throws of one hand at one step are consecutive in `throws`
+        let groups = throws.chunk_by(|a, b| a.step == b.step && a.from == b.from);
+        if spec.multiplex > 1 && !spec.clusters {
+            for g in groups.clone() {
+                for (i, a) in g.iter().enumerate() {
+                    if g[..i].iter().any(|b| b.steps == a.steps && b.to == a.to) {
+                        return false;
+                    }
+                }
+            }
+        }
+        if spec.true_multiplex && !groups.clone().any(|g| g.len() > 1 && !g.iter().any(hold)) {
+            return false;
+        }
+        if r.jugglers > 1 {
+            let person = |slot: u32| if r.sync { slot / 2 } else { slot };
+            if spec.connected {
+                let mut linked = vec![false; r.jugglers as usize];
+                linked[0] = true;
+                let mut changed = true;
+                while changed {
+                    changed = false;
+                    for t in &throws {
+                        let (a, b) = (person(t.from) as usize, person(t.to) as usize);
+                        if !linked[a] && linked[b] {
+                            linked[a] = true;
+                            changed = true;
+                        }
+                    }
+                }
+                if linked.contains(&false) {
+                    return false;
+                }
+            }
+            if !spec.juggler_permutations {
+                // Juggling Lab's score of a juggler's step: per throw 4·v·(2M)², plus
+                // 2·(2M) when it leaves the hand and 1 more when it leaves the juggler;
+                // each juggler's scores, greatest first, must not be below the next's
+                let m2 = 2 * spec.multiplex as u64;
+                let mut scores = vec![vec![0u64; p]; r.jugglers as usize];
+                for t in &throws {
+                    let j = person(t.from);
+                    let mut score = 4 * (t.steps * r.beat) as u64 * m2 * m2;
+                    if t.to != t.from {
+                        score += m2 + m2;
+                        if person(t.to) != j {
+                            score += 1;
+                        }
+                    }
+                    scores[j as usize][t.step] += score;
+                }
+                for s in &mut scores {
+                    s.sort_unstable_by(|a, b| b.cmp(a));
+                }
+                if scores.windows(2).any(|w| w[1] > w[0]) {
+                    return false;
+                }
+            }
+        }
+        true
     }
 
     /// Every closed walk from `start`, depth first; `emit` returns Break to stop.
@@ -648,7 +845,7 @@ impl Search<'_> {
                             == (g == Ground::Ground)
                     }
                 };
-                if ground_ok {
+                if ground_ok && self.filters_pass(&walk.keys) {
                     let mut text = String::new();
                     for k in &walk.keys {
                         self.r.text(k, &mut text);
