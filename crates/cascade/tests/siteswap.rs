@@ -844,3 +844,48 @@ fn worst_patterns_at_the_limit_are_fast() {
         assert!(a.valid || a.reason.is_some());
     }
 }
+
+/// Every siteswap of Juggling Lab's pattern libraries and documentation
+/// (`tests/data/jugglinglab-siteswaps.tsv`, 491 patterns): the valid ones read valid with
+/// the balls and jugglers worked out independently (`make_jugglinglab_siteswaps.py`,
+/// the total value over the beats) and orbits that hold every ball; the ones the
+/// documentation shows failing are invalid; the four with a 'p' right after a throw
+/// outside passing are refused at that 'p', and read as Juggling Lab reads them once a
+/// space is put before it. Exact counts.
+#[test]
+fn juggling_labs_library_reads_with_its_counts() {
+    let text = include_str!("data/jugglinglab-siteswaps.tsv");
+    let (mut valid, mut invalid, mut refused) = (0, 0, 0);
+    for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
+        let f: Vec<&str> = line.split('\t').collect();
+        let (pattern, status, balls, jugglers) = (f[0], f[1], f[2], f[3]);
+        match status {
+            "valid" => {
+                let a = analyze(pattern).unwrap_or_else(|e| panic!("{pattern}: {e}"));
+                assert!(a.valid, "{pattern}: {:?}", a.reason);
+                assert_eq!(a.balls.unwrap().to_string(), balls, "{pattern}");
+                assert_eq!(a.jugglers.to_string(), jugglers, "{pattern}");
+                let in_orbits: u32 = a.orbits.iter().map(|o| o.balls).sum();
+                assert_eq!(in_orbits, a.balls.unwrap(), "{pattern}: orbits");
+                valid += 1;
+            }
+            "invalid" => {
+                let a = analyze(pattern).unwrap_or_else(|e| panic!("{pattern}: {e}"));
+                assert!(!a.valid, "{pattern}");
+                invalid += 1;
+            }
+            "refused" => {
+                let e = analyze(pattern).unwrap_err();
+                assert_eq!(e.kind, ParseErrorKind::PassOutsidePassing, "{pattern}");
+                assert_eq!(pattern.chars().nth(e.position - 1), Some('p'), "{pattern}");
+                let spaced = pattern.replace('p', " p");
+                let a = analyze(&spaced).unwrap_or_else(|e| panic!("{spaced}: {e}"));
+                assert!(a.valid, "{spaced}: {:?}", a.reason);
+                assert_eq!(a.balls.unwrap().to_string(), balls, "{spaced}");
+                refused += 1;
+            }
+            s => panic!("unknown status {s}"),
+        }
+    }
+    assert_eq!((valid, invalid, refused), (481, 6, 4));
+}

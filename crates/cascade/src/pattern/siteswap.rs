@@ -174,7 +174,7 @@ pub enum ParseErrorKind {
     #[error("'!' only follows a synchronous pair '( , )'")]
     BangWithoutPair,
     /// A `p` after a throw outside `< | >`.
-    #[error("'p' (a pass) is only used inside '< | >'")]
+    #[error("'p' (a pass) is only used inside '< | >' (for the throw value 25 after a throw, put a space before it: '3 p')")]
     PassOutsidePassing,
     /// An upper-case modifier letter with no throw before it.
     #[error("a throw modifier ('{0}') must follow a throw value")]
