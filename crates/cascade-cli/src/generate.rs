@@ -240,10 +240,21 @@ pub fn run_generate(a: GenerateArgs) -> Result<(), UserError> {
 /// TO starts in, and back: one period of FROM, the way in, one period of TO and the way
 /// back, written in a row, form a valid siteswap. An empty way means none is needed.
 /// --all lists every shortest way (at most 10000 each), else the lowest. Both patterns
-/// must have the same balls and be vanilla asynchronous solo patterns (multiplexes
-/// allowed; a transition only multiplexes where a pattern does).
+/// must have the same balls and jugglers; a transition only multiplexes where a pattern
+/// does.
 ///
-/// Examples: cascade transition 3 51; cascade transition 531 612 --all --json
+/// Between vanilla asynchronous patterns (solo or passing, no x) the hands do not
+/// matter: a state is the balls landing on each coming beat (111 for 3), and a way is
+/// plain throws (4, [43], <3p|4>). Otherwise (synchronous, mixed, x, hand specifiers)
+/// the states are hand by hand, per beat (left,right): (1,1)(0,0)(0,1) for (4,2x)*.
+/// FROM's state is the one it leaves after one period as written, and TO's is the one
+/// it starts in with its first asynchronous throw from the right hand; each beat of
+/// the way has its hands explicit: (a,b)! when both hands throw, R4 or L4 when one
+/// does, 0 when none, and an R at the end when TO begins asynchronously. Write a
+/// pattern ending in * in parentheses when another follows it: ((4,2x)*^1).
+///
+/// Examples: cascade transition 3 51; cascade transition 531 612 --all --json;
+/// cascade transition 3 '(4,2x)*'; cascade transition '<3|3>' '<4p|2p>'
 #[derive(Args, Debug)]
 #[command(verbatim_doc_comment)]
 pub struct TransitionArgs {
@@ -280,7 +291,7 @@ pub fn run_transition(a: TransitionArgs) -> Result<(), UserError> {
     }
     let plural = |n: u64| if n == 1 { "" } else { "s" };
     outln!(
-        "from            {} (starts in state {})",
+        "from            {} (the way in starts from state {})",
         t.from,
         t.from_state
     );
@@ -301,16 +312,7 @@ pub fn run_transition(a: TransitionArgs) -> Result<(), UserError> {
             plural(t.back_beats)
         );
     }
-    if let (Some(i), Some(b)) = (t.into.first(), t.back.first()) {
-        outln!(
-            "in a row        {}{}{}{} ({} balls)",
-            t.from,
-            i,
-            t.to,
-            b,
-            t.balls
-        );
-    }
+    outln!("in a row        {} ({} balls)", t.in_a_row, t.balls);
     if t.truncated {
         outln!(
             "(more than {} ways: the lists stop there)",

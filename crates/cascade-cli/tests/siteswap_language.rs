@@ -309,6 +309,20 @@ fn transition_between_two_patterns() {
     let v = json(&cascade(&["transition", "3", "51", "--json"]));
     assert_eq!(v["into"][0], "4");
     assert_eq!(v["back"][0], "2");
+    assert_eq!(v["in_a_row"], "34512");
+    // synchronous, mixed and passing pairs: the row is one valid pattern of the balls
+    for (from, to) in [
+        ("(4,4)", "(4x,4x)"),
+        ("3", "(4,2x)*"),
+        ("(6x,4)*", "5"),
+        ("<3|3>", "<4p|2p>"),
+    ] {
+        let v = json(&cascade(&["transition", from, to, "--json"]));
+        let row = v["in_a_row"].as_str().unwrap();
+        let check = json(&cascade(&["siteswap", "--json", "--", row]));
+        assert_eq!(check["valid"], true, "{from} {to}: {row}");
+        assert_eq!(check["balls"], v["balls"], "{row}");
+    }
     let out = cascade(&["transition", "3", "4"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(

@@ -431,18 +431,18 @@ type Beat = Vec<u32>;
 /// classes (as their greatest rotation).
 fn brute_multiplex(h: u32, p: usize, k: usize, filter: bool) -> HashMap<u32, HashSet<Vec<Beat>>> {
     let mut options: Vec<Beat> = vec![vec![]];
-    fn rec(h: u32, k: usize, from: u32, cur: &mut Beat, out: &mut Vec<Beat>) {
+    fn rec(k: usize, from: u32, cur: &mut Beat, out: &mut Vec<Beat>) {
         if cur.len() == k {
             return;
         }
         for v in (1..=from).rev() {
             cur.push(v);
             out.push(cur.clone());
-            rec(h, k, v, cur, out);
+            rec(k, v, cur, out);
             cur.pop();
         }
     }
-    rec(h, k, h, &mut vec![], &mut options);
+    rec(k, h, &mut vec![], &mut options);
     let mut out: HashMap<u32, HashSet<Vec<Beat>>> = HashMap::new();
     let mut idx = vec![0usize; p];
     loop {
