@@ -812,7 +812,13 @@ fn bounced_throws_land_in_the_hand() {
     assert!(v[1] < 0.0, "a 3B at 0.3 s beats is thrown down: {v:?}");
     // with quadratic drag, re-flown: to the floor, rebound, to the catch
     let model = Model::Quadratic(QuadraticDrag::new(G, 0.02).unwrap());
-    for (pattern, up) in [("3B", false), ("5B", true), ("5BF", false), ("5BL", true)] {
+    for (pattern, up) in [
+        ("3B", false),
+        ("3BF", false),
+        ("5B", true),
+        ("5BF", false),
+        ("5BL", true),
+    ] {
         let j = juggle(pattern, 0.3, 0.4, Hands::default(), model);
         let space = Space::new(model);
         for p in j.plans().iter().filter(|p| p.value > 0) {
@@ -851,6 +857,24 @@ fn bounced_throws_land_in_the_hand() {
             "{pattern}: lowest {lowest} m"
         );
     }
+    // a 3 at 0.3 s beats (0.66 s in the air) cannot be lifted: falling the 1 m from rest
+    // alone takes √(2/g) = 0.45 s and rebounds to 0.9 m, short of the hand; the only
+    // bounce is thrown down, so 3BL is refused with the force bounce named, and a plain
+    // 3B takes it
+    let err = Juggle::new(
+        ValidSiteswap::parse("3BL").unwrap(),
+        Timing::new(0.3, Dwell::Ratio(0.4)).unwrap(),
+        Hands::default(),
+        ideal(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("no lift bounce has that flight time")
+            && err.contains("force bounce, thrown down")
+            && err.contains("write BF"),
+        "{err}"
+    );
     // catches below the floor cannot be reached by a bounce: the error says why
     let below = Hands::builder().catch_height_m(-1.5).build().unwrap();
     let err = Juggle::new(

@@ -130,7 +130,10 @@ fn ideal_vertical(y0: f64, yc: f64, yf: f64, t: f64, g: f64, e: f64) -> Vec<f64>
     roots
 }
 
-/// The launch of a bounced throw from `from` to `to` in `t` (see the module notes).
+/// The launch of a bounced throw from `from` to `to` in `t` (see the module notes), of
+/// the style asked for (`None`: the lift bounce where both exist, else the one that
+/// does). Where only one launch bounces to the catch, it is a lift when thrown up and a
+/// force when thrown down, and asking for the other is an error that says so.
 pub fn aim<M: FlightModel>(
     space: &Space<M>,
     from: Vec3,
@@ -138,11 +141,11 @@ pub fn aim<M: FlightModel>(
     t: f64,
     floor_y_m: f64,
     restitution: f64,
-    style: Style,
+    want: Option<Style>,
 ) -> Result<Bounced, DesignError> {
     let unreachable = |why: String| DesignError::Unreachable {
         what: format!(
-            "a bounce off the floor at {floor_y_m} m to ({}, {}, {}) m in {t} s",
+            "a bounce off the floor at {floor_y_m} m to ({:.4}, {:.4}, {:.4}) m in {t:.6} s",
             to[0], to[1], to[2]
         ),
         why,
@@ -155,14 +158,32 @@ pub fn aim<M: FlightModel>(
     }
     let g = space.model().gravity_m_s2();
     let roots = ideal_vertical(from[1], to[1], floor_y_m, t, g, restitution);
-    let pick = match style {
-        Style::Force => roots.first(),
-        Style::Lift => roots.last(),
-    };
-    let Some(&vy) = pick else {
-        return Err(unreachable(
-            "no launch of that flight time bounces to the catch height (the flight is too short to reach the floor and rise again)".into(),
-        ));
+    let (vy, style) = match (roots.as_slice(), want) {
+        ([], _) => {
+            return Err(unreachable(
+                "no launch of that flight time bounces to the catch height (the flight is too short to reach the floor and rise again)".into(),
+            ))
+        }
+        ([first, .., _], Some(Style::Force)) => (*first, Style::Force),
+        ([_, .., last], _) => (*last, Style::Lift),
+        ([only], want) => {
+            let is = if *only >= 0.0 {
+                Style::Lift
+            } else {
+                Style::Force
+            };
+            if want.is_some_and(|w| w != is) {
+                let (asked, other, dir, letter) = match is {
+                    Style::Force => ("lift", "force", "down", "BF"),
+                    Style::Lift => ("force", "lift", "up", "BL"),
+                };
+                return Err(unreachable(format!(
+                    "no {asked} bounce has that flight time: the only launch that bounces to the catch is a {other} bounce, thrown {dir} at {:.3} m/s vertically (write {letter}, or change the beat or the floor)",
+                    only.abs()
+                )));
+            }
+            (*only, is)
+        }
     };
     let mut v = [(to[0] - from[0]) / t, vy, (to[2] - from[2]) / t];
     let scale = (to[0] - from[0])

@@ -919,7 +919,8 @@ impl<M: FlightModel> Juggle<M> {
                 hand,
                 source,
             };
-            // a bounced throw: lift (the default) or force
+            // a bounced throw: lift or force as written; a plain B the lift where both
+            // exist, else the one that does
             let throw = siteswap.siteswap().written_throw(p);
             let style = match throw.and_then(|t| t.modifier) {
                 Some(Modifier::Bounce { bounces, style }) => {
@@ -927,8 +928,9 @@ impl<M: FlightModel> Juggle<M> {
                         return Err(unsupported("throws bounced more than once"));
                     }
                     Some(match style {
-                        None | Some(BounceStyle::Lift) => bounce::Style::Lift,
-                        Some(BounceStyle::Force) => bounce::Style::Force,
+                        None => None,
+                        Some(BounceStyle::Lift) => Some(bounce::Style::Lift),
+                        Some(BounceStyle::Force) => Some(bounce::Style::Force),
                         Some(_) => return Err(unsupported("hyperlift and hyperforce bounces")),
                     })
                 }
@@ -945,10 +947,12 @@ impl<M: FlightModel> Juggle<M> {
                             aimed(&space, from, to, f).map_err(err)?,
                             aimed(&ideal, from, to, f).map_err(err)?,
                         ),
-                        Some(style) => {
+                        Some(want) => {
                             let (yf, e) = (hands.floor_height_m, hands.restitution);
-                            let b = bounce::aim(&space, from, to, f, yf, e, style).map_err(err)?;
-                            let bi = bounce::aim(&ideal, from, to, f, yf, e, style).map_err(err)?;
+                            let b = bounce::aim(&space, from, to, f, yf, e, want).map_err(err)?;
+                            // the drag-free launch of the same style, for the comparison
+                            let bi = bounce::aim(&ideal, from, to, f, yf, e, Some(b.style))
+                                .map_err(err)?;
                             let scale = (from[1] - yf).max(dx.hypot(dz));
                             (Aimed::bounced(b, scale)?, Aimed::bounced(bi, scale)?)
                         }
