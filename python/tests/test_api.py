@@ -215,6 +215,11 @@ def test_generate_and_transition():
     t = cj.transition("3", "51")
     assert (t["into"], t["back"]) == (["4"], ["2"])
     assert cj.Siteswap("3" + t["into"][0] + "51" + t["back"][0]).valid
+    # hand by hand between a cascade and a synchronous box: the row is one pattern
+    t = cj.transition("3", "(4,2x)*")
+    assert cj.Siteswap(t["in_a_row"]).valid
+    # Juggling Lab's own generator test: 5 balls, throws to 5, period 3, two at once
+    assert cj.generate(balls=5, max_throw=5, period="3", multiplex=2)["count"] == 23
 
 
 def test_robot_table_is_a_dataframe():
