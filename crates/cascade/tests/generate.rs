@@ -351,6 +351,27 @@ fn bad_settings_say_why() {
     assert_eq!(e.to_string(), "period = 5000 is out of range: 1 to 4096");
     let e = generate(&GenerateSpec::new(12, 35).period(3, 3), false, None).unwrap_err();
     assert!(matches!(e, GenerateError::TooManyStates { .. }), "{e}");
+    // the filters of multiplex and passing need them
+    let e = generate(
+        &GenerateSpec::new(3, 5).period(3, 3).true_multiplex(true),
+        true,
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "true-multiplex applies only with multiplex 2 or more"
+    );
+    let e = generate(
+        &GenerateSpec::new(3, 5).period(3, 3).connected(true),
+        true,
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "connected applies only with jugglers 2 or more"
+    );
     let e = generate(
         &GenerateSpec::new(3, 5).period(3, 3).include("\\("),
         false,

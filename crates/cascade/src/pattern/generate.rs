@@ -302,6 +302,14 @@ pub enum GenerateError {
         /// Why.
         message: String,
     },
+    /// A filter that only applies with another setting.
+    #[error("{option} applies only with {needs}")]
+    Needs {
+        /// The filter.
+        option: &'static str,
+        /// What it needs.
+        needs: &'static str,
+    },
     /// More patterns than [`generate`] keeps.
     #[error("more than {0} patterns: set a limit, count them, or stream them (cascade generate prints them as it finds them)")]
     TooMany(u64),
@@ -595,6 +603,29 @@ fn search(spec: &GenerateSpec) -> Result<Search<'_>, GenerateError> {
     range("jugglers", spec.jugglers as u64, 1, MAX_JUGGLERS as u64)?;
     range("multiplex", spec.multiplex as u64, 1, MAX_MULTIPLEX as u64)?;
     range("balls", spec.balls as u64, 0, 1000)?;
+    for (on, option) in [
+        (spec.simultaneous_catches, "simultaneous-catches"),
+        (!spec.clusters, "no-clusters"),
+        (spec.true_multiplex, "true-multiplex"),
+    ] {
+        if on && spec.multiplex < 2 {
+            return Err(GenerateError::Needs {
+                option,
+                needs: "multiplex 2 or more",
+            });
+        }
+    }
+    for (on, option) in [
+        (spec.connected, "connected"),
+        (spec.juggler_permutations, "juggler-permutations"),
+    ] {
+        if on && spec.jugglers < 2 {
+            return Err(GenerateError::Needs {
+                option,
+                needs: "jugglers 2 or more",
+            });
+        }
+    }
     if spec.sync && spec.max_throw < 2 {
         return Err(GenerateError::OutOfRange {
             name: "max-throw",
