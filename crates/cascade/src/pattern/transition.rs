@@ -14,14 +14,14 @@
 //! Between two vanilla asynchronous patterns (solo or passing, no `x`) the hands do not
 //! matter and a state is one count per beat (per juggler). Any other pair (synchronous,
 //! mixed, `x`, hand specifiers; the same jugglers in both) is joined hand by hand: a
-//! state counts the balls
-//! landing in each hand of each juggler on each coming beat, FROM's taken after one
-//! period as written (the hands it leaves the next beat to) and TO's before its first
-//! throw. Each beat of such a way is written with its hands explicit: `(a,b)!` when
-//! both hands of a juggler throw, `R4` or `L4` when one does, `0` when none, in
-//! `< | >` for passing; it ends with `R` (`<R|R>`) when TO begins with asynchronous
-//! throws, so that TO's hands are those it has alone. A pattern ending in `*` is
-//! written in parentheses when another follows it: `((4,2x)*)`.
+//! state counts the balls landing in each hand of each juggler on each coming beat,
+//! FROM's taken after one period as written (the hands it leaves the next beat to) and
+//! TO's before its first throw. Each beat of such a way is written with its hands
+//! explicit: `(a,b)!` when both hands of a juggler throw, `R4` or `L4` when one does,
+//! `0` when none, in `< | >` for passing; it ends with `R` (`<R|R>`) when TO begins
+//! with asynchronous throws, so that TO's hands are those it has alone. A pattern
+//! ending in `*` is written in parentheses when another follows it: `((4,2x)*^1)`
+//! ([`Transition::in_a_row`]).
 //!
 //! ```
 //! use cascade::pattern::transition::transition;
@@ -117,6 +117,14 @@ fn hands_free(v: &ValidSiteswap) -> bool {
 }
 
 /// The shortest transitions from FROM into TO and back (every shortest one with `all`).
+///
+/// ```
+/// use cascade::pattern::transition::transition;
+/// // the cascade into the synchronous box, hand by hand
+/// let t = transition("3", "(4,2x)*", false).unwrap();
+/// assert_eq!(t.into, ["L1x(3,1x)!"]);
+/// assert_eq!(t.in_a_row, "3L1x(3,1x)!((4,2x)*^1)(1,1)!(3,2x)!R");
+/// ```
 pub fn transition(from: &str, to: &str, all: bool) -> Result<Transition, TransitionError> {
     let parse = |which: &'static str, text: &str| -> Result<ValidSiteswap, TransitionError> {
         ValidSiteswap::parse(text).map_err(|source| TransitionError::Pattern { which, source })
