@@ -622,67 +622,79 @@ fn juggler_relabellings_are_listed_once() {
     }
 }
 
-/// Synchronous listings against brute force: every sequence of p pairs (each hand 0 or
-/// an even value up to H, crossed or not) checked by its landings (each hand catches
-/// one ball where it throws one, none where it throws 0), folded by rotation, counted
-/// by balls (the sum over 2p beats), for every B ≤ 4, H ≤ 6, p ≤ 3. Exact.
-#[test]
-fn synchronous_counts_equal_brute_force() {
-    // a hand's throw: (value, crossed)
-    type Hand = (u32, bool);
-    for h in (2..=6u32).step_by(2) {
-        let mut options: Vec<Hand> = vec![(0, false)];
-        for v in (2..=h).step_by(2) {
-            options.push((v, false));
-            options.push((v, true));
-        }
-        for p in 1..=3usize {
-            let mut classes: HashMap<u32, HashSet<Vec<(Hand, Hand)>>> = HashMap::new();
-            let n = options.len();
-            let mut idx = vec![0usize; 2 * p];
-            'all: loop {
-                let seq: Vec<(Hand, Hand)> = (0..p)
-                    .map(|i| (options[idx[2 * i]], options[idx[2 * i + 1]]))
-                    .collect();
-                let mut caught = vec![[0u32; 2]; p];
-                for (i, &(l, r)) in seq.iter().enumerate() {
-                    for (hand, (v, x)) in [(0usize, l), (1, r)] {
-                        if v > 0 {
-                            let at = (i + v as usize / 2) % p;
-                            caught[at][hand ^ x as usize] += 1;
-                        }
-                    }
-                }
-                let ok = seq
-                    .iter()
-                    .zip(&caught)
-                    .all(|(&(l, r), c)| c[0] == (l.0 > 0) as u32 && c[1] == (r.0 > 0) as u32);
-                if ok {
-                    let sum: u32 = seq.iter().map(|&(l, r)| l.0 + r.0).sum();
-                    let best = (0..p)
-                        .map(|r| (0..p).map(|i| seq[(i + r) % p]).collect::<Vec<_>>())
-                        .max()
-                        .unwrap();
-                    classes
-                        .entry(sum / (2 * p as u32))
-                        .or_default()
-                        .insert(best);
-                }
-                let mut i = 0;
-                loop {
-                    if i == 2 * p {
-                        break 'all;
-                    }
-                    idx[i] += 1;
-                    if idx[i] < n {
-                        break;
-                    }
-                    idx[i] = 0;
-                    i += 1;
+/// One slot's throw at a step: (value in beats, flag: crossed or passed).
+type Throw2 = (u32, bool);
+
+/// Brute force over every sequence of `p` steps of two slots (the two hands of a
+/// synchronous pair, or two passing jugglers), each slot 0 or a value of `values` with
+/// or without its flag (crossing or passing: the landing slot is the other one), a step
+/// `beats` beats long: each slot catches one ball where it throws one, none where it
+/// throws 0. Returns, by balls (the sum over p · beats beats), the rotation classes.
+fn two_slot_classes(values: &[u32], p: usize, beats: u32) -> HashMap<u32, u64> {
+    let mut options: Vec<Throw2> = vec![(0, false)];
+    for &v in values {
+        options.push((v, false));
+        options.push((v, true));
+    }
+    let mut classes: HashMap<u32, HashSet<Vec<(Throw2, Throw2)>>> = HashMap::new();
+    let n = options.len();
+    let mut idx = vec![0usize; 2 * p];
+    loop {
+        let seq: Vec<(Throw2, Throw2)> = (0..p)
+            .map(|i| (options[idx[2 * i]], options[idx[2 * i + 1]]))
+            .collect();
+        let mut caught = vec![[0u32; 2]; p];
+        for (i, &(a, b)) in seq.iter().enumerate() {
+            for (slot, (v, flag)) in [(0usize, a), (1, b)] {
+                if v > 0 {
+                    caught[(i + (v / beats) as usize) % p][slot ^ flag as usize] += 1;
                 }
             }
+        }
+        let ok = seq
+            .iter()
+            .zip(&caught)
+            .all(|(&(a, b), c)| c[0] == (a.0 > 0) as u32 && c[1] == (b.0 > 0) as u32);
+        if ok {
+            let sum: u32 = seq.iter().map(|&(a, b)| a.0 + b.0).sum();
+            let best = (0..p)
+                .map(|r| (0..p).map(|i| seq[(i + r) % p]).collect::<Vec<_>>())
+                .max()
+                .unwrap();
+            classes
+                .entry(sum / (beats * p as u32))
+                .or_default()
+                .insert(best);
+        }
+        let mut i = 0;
+        loop {
+            if i == 2 * p {
+                return classes
+                    .into_iter()
+                    .map(|(b, c)| (b, c.len() as u64))
+                    .collect();
+            }
+            idx[i] += 1;
+            if idx[i] < n {
+                break;
+            }
+            idx[i] = 0;
+            i += 1;
+        }
+    }
+}
+
+/// Synchronous listings against brute force: every sequence of p pairs (each hand 0 or
+/// an even value up to H, crossed or not) checked by its landings, folded by rotation,
+/// counted by balls, for every B ≤ 4, H ≤ 6, p ≤ 3. Exact.
+#[test]
+fn synchronous_counts_equal_brute_force() {
+    for h in (2..=6u32).step_by(2) {
+        let values: Vec<u32> = (2..=h).step_by(2).collect();
+        for p in 1..=3usize {
+            let classes = two_slot_classes(&values, p, 2);
             for b in 0..=4u32 {
-                let want = classes.get(&b).map_or(0, |c| c.len() as u64);
+                let want = classes.get(&b).copied().unwrap_or(0);
                 let beats = 2 * p as u64;
                 let spec = GenerateSpec::new(b, h).period(beats, beats).sync(true);
                 let g = generate(&spec, false, None).unwrap();
@@ -702,56 +714,12 @@ fn synchronous_counts_equal_brute_force() {
 /// with every relabelling of the jugglers listed (--juggler-permutations). Exact.
 #[test]
 fn passing_counts_equal_brute_force() {
-    type Throw = (u32, bool);
     for h in 1..=4u32 {
-        let mut options: Vec<Throw> = vec![(0, false)];
-        for v in 1..=h {
-            options.push((v, false));
-            options.push((v, true));
-        }
+        let values: Vec<u32> = (1..=h).collect();
         for p in 1..=3usize {
-            let mut classes: HashMap<u32, HashSet<Vec<(Throw, Throw)>>> = HashMap::new();
-            let n = options.len();
-            let mut idx = vec![0usize; 2 * p];
-            'all: loop {
-                let seq: Vec<(Throw, Throw)> = (0..p)
-                    .map(|i| (options[idx[2 * i]], options[idx[2 * i + 1]]))
-                    .collect();
-                let mut caught = vec![[0u32; 2]; p];
-                for (i, &(a, b)) in seq.iter().enumerate() {
-                    for (j, (v, pass)) in [(0usize, a), (1, b)] {
-                        if v > 0 {
-                            caught[(i + v as usize) % p][j ^ pass as usize] += 1;
-                        }
-                    }
-                }
-                let ok = seq
-                    .iter()
-                    .zip(&caught)
-                    .all(|(&(a, b), c)| c[0] == (a.0 > 0) as u32 && c[1] == (b.0 > 0) as u32);
-                if ok {
-                    let sum: u32 = seq.iter().map(|&(a, b)| a.0 + b.0).sum();
-                    let best = (0..p)
-                        .map(|r| (0..p).map(|i| seq[(i + r) % p]).collect::<Vec<_>>())
-                        .max()
-                        .unwrap();
-                    classes.entry(sum / p as u32).or_default().insert(best);
-                }
-                let mut i = 0;
-                loop {
-                    if i == 2 * p {
-                        break 'all;
-                    }
-                    idx[i] += 1;
-                    if idx[i] < n {
-                        break;
-                    }
-                    idx[i] = 0;
-                    i += 1;
-                }
-            }
+            let classes = two_slot_classes(&values, p, 1);
             for b in 0..=6u32 {
-                let want = classes.get(&b).map_or(0, |c| c.len() as u64);
+                let want = classes.get(&b).copied().unwrap_or(0);
                 let spec = GenerateSpec::new(b, h)
                     .period(p as u64, p as u64)
                     .jugglers(2)

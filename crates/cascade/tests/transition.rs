@@ -11,36 +11,43 @@ fn valid(text: &str) -> bool {
     ValidSiteswap::parse(text).is_ok()
 }
 
+/// Whether `f` holds for some sequence of `len` indices below `n` (all n^len tried).
+fn any_sequence(len: usize, n: usize, mut f: impl FnMut(&[usize]) -> bool) -> bool {
+    let mut idx = vec![0usize; len];
+    loop {
+        if f(&idx) {
+            return true;
+        }
+        let mut i = 0;
+        loop {
+            if i == len {
+                return false;
+            }
+            idx[i] += 1;
+            if idx[i] < n {
+                break;
+            }
+            idx[i] = 0;
+            i += 1;
+        }
+    }
+}
+
 /// Whether some sequence of `k` single throws (values up to `h`) between FROM and TO
 /// makes FROM + way + TO + `other` valid; brute force over (h + 1)^k sequences.
 fn some_way(from: &str, to: &str, other: &str, k: usize, h: u32, into: bool) -> bool {
-    let mut ts = vec![0u32; k];
-    loop {
+    any_sequence(k, h as usize + 1, |ts| {
         let way: String = ts
             .iter()
-            .map(|&t| char::from_digit(t, 36).unwrap())
+            .map(|&t| char::from_digit(t as u32, 36).unwrap())
             .collect();
         let text = if into {
             format!("{from}{way}{to}{other}")
         } else {
             format!("{from}{other}{to}{way}")
         };
-        if valid(&text) {
-            return true;
-        }
-        let mut i = 0;
-        loop {
-            if i == k {
-                return false;
-            }
-            ts[i] += 1;
-            if ts[i] <= h {
-                break;
-            }
-            ts[i] = 0;
-            i += 1;
-        }
-    }
+        valid(&text)
+    })
 }
 
 #[test]
@@ -159,10 +166,8 @@ fn some_pair_way(from: &str, to: &str, other: &str, k: usize, h: u32, into: bool
         options.push(v.to_string());
         options.push(format!("{v}x"));
     }
-    let n = options.len();
-    let next_async = |p: &str| !p.trim_start().starts_with('(') && !p.starts_with("((");
-    let mut idx = vec![0usize; 2 * k];
-    loop {
+    let next_async = |p: &str| !p.trim_start().starts_with('(');
+    any_sequence(2 * k, options.len(), |idx| {
         let mut way: String = (0..k)
             .map(|b| format!("({},{})!", options[idx[2 * b]], options[idx[2 * b + 1]]))
             .collect();
@@ -175,22 +180,8 @@ fn some_pair_way(from: &str, to: &str, other: &str, k: usize, h: u32, into: bool
         } else {
             format!("{}{other}{}{way}", wrap(from), wrap(to))
         };
-        if valid(&text) {
-            return true;
-        }
-        let mut i = 0;
-        loop {
-            if i == 2 * k {
-                return false;
-            }
-            idx[i] += 1;
-            if idx[i] < n {
-                break;
-            }
-            idx[i] = 0;
-            i += 1;
-        }
-    }
+        valid(&text)
+    })
 }
 
 /// Transitions where the hands matter (synchronous, mixed, x, hand specifiers) and
