@@ -786,8 +786,8 @@ fn passing_patterns_fly_between_jugglers() {
 /// t₁ = (vy + √(vy² + 2gh))/g, leaves it at e·√(vy² + 2gh) (e = √0.9) and is at the catch
 /// height T − t₁ later, with the horizontal velocity the distance over T; and with
 /// quadratic drag, the bounce re-flown lands in the catching hand within 1e-9 m. "5B"
-/// (lift) is thrown up, "5BF" (force) down; a catch below the floor is refused with the
-/// reason.
+/// (lift) is thrown up, "5BF" (force) and "3BHF" (hyperforce) down; a catch below the
+/// floor is refused with the reason.
 #[test]
 fn bounced_throws_land_in_the_hand() {
     use cascade::pattern::bounce;
@@ -814,7 +814,7 @@ fn bounced_throws_land_in_the_hand() {
     let model = Model::Quadratic(QuadraticDrag::new(G, 0.02).unwrap());
     for (pattern, up) in [
         ("3B", false),
-        ("3BF", false),
+        ("3BHF", false),
         ("5B", true),
         ("5BF", false),
         ("5BL", true),
@@ -859,8 +859,8 @@ fn bounced_throws_land_in_the_hand() {
     }
     // a 3 at 0.3 s beats (0.66 s in the air) cannot be lifted: falling the 1 m from rest
     // alone takes √(2/g) = 0.45 s and rebounds to 0.9 m, short of the hand; the only
-    // bounce is thrown down, so 3BL is refused with the force bounce named, and a plain
-    // 3B takes it
+    // bounce is thrown down and caught rising (a hyperforce), so 3BL is refused with it
+    // named, and a plain 3B takes it
     let err = Juggle::new(
         ValidSiteswap::parse("3BL").unwrap(),
         Timing::new(0.3, Dwell::Ratio(0.4)).unwrap(),
@@ -871,8 +871,7 @@ fn bounced_throws_land_in_the_hand() {
     .to_string();
     assert!(
         err.contains("no lift bounce has that flight time")
-            && err.contains("force bounce, thrown down")
-            && err.contains("write BF"),
+            && err.contains("a hyperforce bounce (BHF), thrown down"),
         "{err}"
     );
     // catches below the floor cannot be reached by a bounce: the error says why
@@ -887,6 +886,52 @@ fn bounced_throws_land_in_the_hand() {
     .to_string();
     assert!(
         err.contains("the floor must be below the throw and catch points"),
+        "{err}"
+    );
+}
+
+/// The bounce styles against Juggling Lab's own case (its `BouncePath`, checked by
+/// solving its equation independently): one bounce off a floor 1 m below both hands,
+/// 1.2 s in the air, g = 9.8 m/s², 90 % of the energy kept. The drag-free equation
+/// gt = v0 + √(v0² + 2gh) ± e·√(v0² + 2gh) (the + for a catch while falling) has the
+/// roots −4.446 (force: down, caught falling), 1.705 (hyperlift: up, caught falling) and
+/// 3.729 m/s (lift: up, caught rising); there is no hyperforce. To 1e-3 m/s: the roots
+/// are quoted to four digits.
+#[test]
+fn bounce_styles_follow_juggling_lab() {
+    use cascade::pattern::bounce::{aim, Style};
+    let space = Space::new(Model::Ideal(Ideal::new(9.8).unwrap()));
+    let e = 0.9f64.sqrt();
+    let at = |want: Option<Style>| aim(&space, [0.0; 3], [0.0; 3], 1.2, -1.0, e, want);
+    for (want, vy, style) in [
+        (None, 3.729, Style::Lift),
+        (Some(Style::Lift), 3.729, Style::Lift),
+        (Some(Style::HyperLift), 1.705, Style::HyperLift),
+        (Some(Style::Force), -4.446, Style::Force),
+    ] {
+        let b = at(want).unwrap();
+        assert!(
+            (b.launch_velocity_m_s[1] - vy).abs() < 1e-3,
+            "{want:?}: {:?}",
+            b.launch_velocity_m_s
+        );
+        assert_eq!(b.style, style);
+        // the catch is where and when it should be, by the closed form
+        let (g, h) = (9.8, 1.0);
+        let v0 = b.launch_velocity_m_s[1];
+        let v1 = (v0 * v0 + 2.0 * g * h).sqrt();
+        let t1 = (v0 + v1) / g;
+        let tau = 1.2 - t1;
+        assert!((-1.0 + e * v1 * tau - 0.5 * g * tau * tau).abs() < 1e-9);
+        assert_eq!(
+            e * v1 - g * tau > 0.0,
+            style == Style::Lift,
+            "{style:?} rising"
+        );
+    }
+    let err = at(Some(Style::HyperForce)).unwrap_err().to_string();
+    assert!(
+        err.contains("no hyperforce bounce has that flight time") && err.contains("(BHL)"),
         "{err}"
     );
 }

@@ -7,11 +7,24 @@
 //! the vertical one a root of one equation: released at vy from height h above the
 //! floor, the ball meets it after t₁ = (vy + √(vy² + 2gh))/g at speed √(vy² + 2gh),
 //! leaves it at e times that and must be at the catch height T − t₁ later. That equation
-//! has up to two roots: the lift bounce (the greater vy: thrown up or gently down) and
-//! the force bounce (the lesser: thrown down hard). With drag, the drag-free launch of the
-//! chosen style starts Newton's method on the whole bounced flight (the model flown to
-//! the floor, then from it; the Jacobian by central differences), which stops when the
-//! re-flown catch is within 1e-12 of the flight's size.
+//! has up to three roots, each named as Juggling Lab names them (its `BouncePath`): by
+//! the throw, up (vy ≥ 0) or down, and by the catch, while the ball still rises after
+//! the bounce or once it falls:
+//!
+//! | modifier | style | thrown | caught |
+//! |---|---|---|---|
+//! | `B`, `BL` | lift | up | rising |
+//! | `BF` | force | down | falling |
+//! | `BHL` | hyperlift | up | falling |
+//! | `BHF` | hyperforce | down | rising |
+//!
+//! A style written out (`BL`, `BF`, `BHL`, `BHF`) is that launch or an error naming
+//! the ones that exist; a plain `B` takes the first that exists of lift, hyperlift,
+//! force and hyperforce (Juggling Lab's order of fallbacks; Juggling Lab falls back
+//! silently for every style and reads `BL` as `B`). With drag, the drag-free launch of
+//! the chosen style starts Newton's method on the whole bounced flight (the model flown
+//! to the floor, then from it; the Jacobian by central differences), which stops when the
+//! re-flown catch is within 1e-12 of the flight's size, and must keep its style.
 //!
 //! Juggling Lab keeps 90 % of the energy at a bounce: e = √0.9 is the default.
 
@@ -26,13 +39,38 @@ pub const DEFAULT_RESTITUTION: f64 = 0.948_683_298_050_513_8;
 /// The default floor height, m, relative to the throw points.
 pub const DEFAULT_FLOOR_HEIGHT_M: f64 = -1.0;
 
-/// Which of the two launches.
+/// Which of the bounced launches (see the module notes).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub enum Style {
-    /// The gentler launch (the greater vertical velocity).
+    /// Thrown up, caught while rising after the bounce (`B`, `BL`).
     Lift,
-    /// The launch thrown down hard (the lesser vertical velocity).
+    /// Thrown down, caught falling (`BF`).
     Force,
+    /// Thrown up, caught falling (`BHL`).
+    HyperLift,
+    /// Thrown down, caught rising (`BHF`).
+    HyperForce,
+}
+
+impl Style {
+    /// The style of a launch thrown up or not, caught rising or not.
+    fn of(up: bool, rising: bool) -> Style {
+        match (up, rising) {
+            (true, true) => Style::Lift,
+            (false, false) => Style::Force,
+            (true, false) => Style::HyperLift,
+            (false, true) => Style::HyperForce,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Style::Lift => "lift",
+            Style::Force => "force",
+            Style::HyperLift => "hyperlift",
+            Style::HyperForce => "hyperforce",
+        }
+    }
 }
 
 /// A bounced throw aimed: its launch, where and when it meets the floor, how it leaves
@@ -51,6 +89,16 @@ pub struct Bounced {
     pub rebound_velocity_m_s: Vec3,
     /// Lift or force.
     pub style: Style,
+}
+
+/// The modifier that writes a style.
+fn letters(s: Style) -> &'static str {
+    match s {
+        Style::Lift => "BL",
+        Style::Force => "BF",
+        Style::HyperLift => "BHL",
+        Style::HyperForce => "BHF",
+    }
 }
 
 /// Where a bounced throw from `from` at velocity `v` is after `t`: (position, time to
@@ -91,8 +139,21 @@ pub fn fly<M: FlightModel>(
 }
 
 /// The drag-free vertical launch velocities of a bounce from height `y0` to `yc` in `t`
-/// over a floor at `yf`, in increasing order (at most two).
-fn ideal_vertical(y0: f64, yc: f64, yf: f64, t: f64, g: f64, e: f64) -> Vec<f64> {
+/// over a floor at `yf`, in increasing order, each with its style.
+fn ideal_vertical(y0: f64, yc: f64, yf: f64, t: f64, g: f64, e: f64) -> Vec<(f64, Style)> {
+    let h = y0 - yf;
+    roots_of_bounce(y0, yc, yf, t, g, e)
+        .into_iter()
+        .map(|vy| {
+            let v1 = (vy * vy + 2.0 * g * h).sqrt();
+            let tau = t - (vy + v1) / g;
+            (vy, Style::of(vy >= 0.0, e * v1 - g * tau > 0.0))
+        })
+        .collect()
+}
+
+/// The roots of [`ideal_vertical`], in increasing order.
+fn roots_of_bounce(y0: f64, yc: f64, yf: f64, t: f64, g: f64, e: f64) -> Vec<f64> {
     let h = y0 - yf;
     let f = |vy: f64| -> f64 {
         let v1 = (vy * vy + 2.0 * g * h).sqrt();
@@ -131,9 +192,9 @@ fn ideal_vertical(y0: f64, yc: f64, yf: f64, t: f64, g: f64, e: f64) -> Vec<f64>
 }
 
 /// The launch of a bounced throw from `from` to `to` in `t` (see the module notes), of
-/// the style asked for (`None`: the lift bounce where both exist, else the one that
-/// does). Where only one launch bounces to the catch, it is a lift when thrown up and a
-/// force when thrown down, and asking for the other is an error that says so.
+/// the style asked for (`None`: a plain `B`, the first that exists of lift, hyperlift,
+/// force and hyperforce); a style that does not exist is an error naming those that
+/// do.
 pub fn aim<M: FlightModel>(
     space: &Space<M>,
     from: Vec3,
@@ -158,32 +219,38 @@ pub fn aim<M: FlightModel>(
     }
     let g = space.model().gravity_m_s2();
     let roots = ideal_vertical(from[1], to[1], floor_y_m, t, g, restitution);
-    let (vy, style) = match (roots.as_slice(), want) {
-        ([], _) => {
-            return Err(unreachable(
-                "no launch of that flight time bounces to the catch height (the flight is too short to reach the floor and rise again)".into(),
-            ))
-        }
-        ([first, .., _], Some(Style::Force)) => (*first, Style::Force),
-        ([_, .., last], _) => (*last, Style::Lift),
-        ([only], want) => {
-            let is = if *only >= 0.0 {
-                Style::Lift
-            } else {
-                Style::Force
-            };
-            if want.is_some_and(|w| w != is) {
-                let (asked, other, dir, letter) = match is {
-                    Style::Force => ("lift", "force", "down", "BF"),
-                    Style::Lift => ("force", "lift", "up", "BL"),
-                };
-                return Err(unreachable(format!(
-                    "no {asked} bounce has that flight time: the only launch that bounces to the catch is a {other} bounce, thrown {dir} at {:.3} m/s vertically (write {letter}, or change the beat or the floor)",
-                    only.abs()
-                )));
-            }
-            (*only, is)
-        }
+    if roots.is_empty() {
+        return Err(unreachable(
+            "no launch of that flight time bounces to the catch height (the flight is too short to reach the floor and rise again)".into(),
+        ));
+    }
+    let order = match want {
+        Some(w) => vec![w],
+        None => vec![
+            Style::Lift,
+            Style::HyperLift,
+            Style::Force,
+            Style::HyperForce,
+        ],
+    };
+    let Some(&(vy, style)) = order.iter().find_map(|&w| roots.iter().find(|r| r.1 == w)) else {
+        let exist: Vec<String> = roots
+            .iter()
+            .map(|(vy, s)| {
+                format!(
+                    "a {} bounce ({}), thrown {} at {:.3} m/s vertically",
+                    s.name(),
+                    letters(*s),
+                    if *vy >= 0.0 { "up" } else { "down" },
+                    vy.abs()
+                )
+            })
+            .collect();
+        let asked = want.map_or("bounce", Style::name);
+        return Err(unreachable(format!(
+            "no {asked} bounce has that flight time; the launches that bounce to the catch: {} (write that, or change the beat or the floor)",
+            exist.join("; ")
+        )));
     };
     let mut v = [(to[0] - from[0]) / t, vy, (to[2] - from[2]) / t];
     let scale = (to[0] - from[0])
@@ -227,6 +294,19 @@ pub fn aim<M: FlightModel>(
     if m.is_nan() || m > 1e-9 * scale.max(1e-3) || t1 >= t {
         return Err(unreachable(format!(
             "the best launch found misses the catch by {m:.3e} m"
+        )));
+    }
+    // the launch keeps its style under drag: thrown up or down, caught rising or not
+    let rising = space
+        .state(&Launch3::from_velocity(v2)?, t - t1)?
+        .velocity_m_s[1]
+        > 0.0;
+    let found = Style::of(v[1] >= 0.0, rising);
+    if found != style {
+        return Err(unreachable(format!(
+            "with this model the {} bounce's launch turns into a {} bounce",
+            style.name(),
+            found.name()
         )));
     }
     Ok(Bounced {

@@ -271,14 +271,14 @@ pub fn jml<M: FlightModel>(j: &Juggle<M>, title: &str) -> Result<String, ExportE
             Some(b) => {
                 // Juggling Lab's floor is a height above its ground, 100 cm below the hands
                 let plane = 100.0 + 100.0 * b.floor_point_m[1];
+                use super::bounce::Style;
+                let forced = matches!(b.style, Style::Force | Style::HyperForce);
+                let hyper = matches!(b.style, Style::HyperLift | Style::HyperForce);
                 format!(
-                    "type=\"bounce\" mod=\"bounceplane={}{}\"",
+                    "type=\"bounce\" mod=\"bounceplane={}{}{}\"",
                     num(plane),
-                    if b.style == super::bounce::Style::Force {
-                        ";forced=true"
-                    } else {
-                        ""
-                    }
+                    if forced { ";forced=true" } else { "" },
+                    if hyper { ";hyper=true" } else { "" }
                 )
             }
         };

@@ -919,20 +919,19 @@ impl<M: FlightModel> Juggle<M> {
                 hand,
                 source,
             };
-            // a bounced throw: lift or force as written; a plain B the lift where both
-            // exist, else the one that does
+            // a bounced throw: the style written, or a plain B's first that exists
             let throw = siteswap.siteswap().written_throw(p);
             let style = match throw.and_then(|t| t.modifier) {
                 Some(Modifier::Bounce { bounces, style }) => {
                     if bounces > 1 {
                         return Err(unsupported("throws bounced more than once"));
                     }
-                    Some(match style {
-                        None => None,
-                        Some(BounceStyle::Lift) => Some(bounce::Style::Lift),
-                        Some(BounceStyle::Force) => Some(bounce::Style::Force),
-                        Some(_) => return Err(unsupported("hyperlift and hyperforce bounces")),
-                    })
+                    Some(style.map(|s| match s {
+                        BounceStyle::Lift => bounce::Style::Lift,
+                        BounceStyle::Force => bounce::Style::Force,
+                        BounceStyle::HyperLift => bounce::Style::HyperLift,
+                        BounceStyle::HyperForce => bounce::Style::HyperForce,
+                    }))
                 }
                 _ => None,
             };

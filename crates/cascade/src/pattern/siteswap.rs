@@ -303,13 +303,13 @@ pub enum Pass {
 /// How a bounced throw meets the floor.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub enum BounceStyle {
-    /// `L`: thrown up, it falls to the floor and rises to the catch.
+    /// `L`: thrown up, caught while rising after the bounce (as a plain `B`).
     Lift,
-    /// `F`: thrown down at the floor.
+    /// `F`: thrown down at the floor, caught falling.
     Force,
-    /// `HL`: hyperlift (caught on the way down after the bounce).
+    /// `HL`: hyperlift: thrown up, caught falling after the bounce.
     HyperLift,
-    /// `HF`: hyperforce.
+    /// `HF`: hyperforce: thrown down, caught rising.
     HyperForce,
 }
 
