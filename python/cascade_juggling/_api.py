@@ -418,6 +418,13 @@ class Siteswap:
         return self._doc["period"]
 
     @property
+    def position(self) -> Optional[int]:
+        """Where an invalid pattern's reason is: the 1-based character position of the
+        throw it is about (None when valid, or when the reason is the whole pattern's
+        average)."""
+        return self._doc["position"]
+
+    @property
     def jugglers(self) -> int:
         """The number of jugglers (1 for a solo pattern)."""
         return self._doc["jugglers"]

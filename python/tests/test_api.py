@@ -216,6 +216,9 @@ def test_generate_and_transition():
     assert (t["into"], t["back"]) == (["4"], ["2"])
     assert cj.Siteswap("3" + t["into"][0] + "51" + t["back"][0]).valid
     # hand by hand between a cascade and a synchronous box: the row is one pattern
+    # an invalid pattern says where: the 3x of the second pair
+    bad = cj.Siteswap("(4,2x)(4,3x)")
+    assert (bad.valid, bad.position) == (False, 10)
     t = cj.transition("3", "(4,2x)*")
     assert cj.Siteswap(t["in_a_row"]).valid
     # Juggling Lab's own generator test: 5 balls, throws to 5, period 3, two at once

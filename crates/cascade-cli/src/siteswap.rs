@@ -96,7 +96,11 @@ fn print_analysis(a: &Analysis) -> Result<(), UserError> {
             );
         }
     } else {
-        outln!("invalid         {}", a.reason.as_deref().unwrap_or(""));
+        let at = a
+            .position
+            .map(|p| format!(" (at position {p})"))
+            .unwrap_or_default();
+        outln!("invalid         {}{at}", a.reason.as_deref().unwrap_or(""));
     }
     Ok(())
 }

@@ -115,20 +115,39 @@ fn bad_input_says_where_and_why() {
             "{pattern}: {e}"
         );
     }
-    for (pattern, words) in [
+    // the position is the throw the reason is about: the 3 of (3,4), the throw at the
+    // colliding beat, the 3x of the second pair
+    for (pattern, words, position) in [
         (
             "(3,4)",
             "odd throw 3 in synchronous pair 1 (left hand): synchronous throws must be even",
+            Some(2),
         ),
-        ("<3p|3>", "collision"),
+        ("<3p|3>", "collision", Some(2)),
         (
             "432",
             "collision: 4 at beat 0, 3 at beat 1 and 2 at beat 2 land together on beat 1",
+            Some(2),
         ),
+        (
+            "(4,2x)(4,3x)",
+            "odd throw 3x in synchronous pair 2",
+            Some(10),
+        ),
+        ("23", "is not a whole number", None),
     ] {
         let out = cascade(&["siteswap", "--", pattern]);
         assert_eq!(out.status.code(), Some(1), "{pattern}");
-        assert!(stdout(&out).contains(words), "{pattern}: {}", stdout(&out));
+        let text = stdout(&out);
+        assert!(text.contains(words), "{pattern}: {text}");
+        match position {
+            Some(p) => assert!(text.contains(&format!("(at position {p})")), "{text}"),
+            None => assert!(!text.contains("at position"), "{text}"),
+        }
+        let out = cascade(&["siteswap", "--json", "--", pattern]);
+        assert_eq!(out.status.code(), Some(1), "{pattern}");
+        let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+        assert_eq!(v["position"].as_u64(), position, "{pattern}");
     }
     // a pattern command names the position and the reason too
     let out = cascade(&["pattern", "(3,4)", "--beat", "0.3", "--dwell-ratio", "0.3"]);

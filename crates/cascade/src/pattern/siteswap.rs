@@ -259,6 +259,15 @@ pub const MAX_STATE_COUNTS: u64 = 20_000_000;
 /// an analysis.
 pub const MAX_BEATS: u64 = 400_000;
 
+/// " (at position N)" for a reason about one beat.
+fn at_position(e: &InvalidSiteswap, position: usize) -> String {
+    if e.about_a_beat() {
+        format!(" (at position {position})")
+    } else {
+        String::new()
+    }
+}
+
 /// The text quoted whole when it is short, else a window of about 40 characters around
 /// the 1-based character `position` with the text's length, so that no message echoes
 /// a huge pattern: `'...9999)9999...' (100000 characters)`.
@@ -586,6 +595,13 @@ impl fmt::Display for Slot {
     }
 }
 
+impl InvalidSiteswap {
+    /// Whether the reason is about one beat's throws (not the whole pattern's average).
+    pub fn about_a_beat(&self) -> bool {
+        !matches!(self, InvalidSiteswap::FractionalAverage { .. })
+    }
+}
+
 impl fmt::Display for InvalidSiteswap {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -666,7 +682,7 @@ pub enum PatternError {
         source: ParseError,
     },
     /// The pattern reads but cannot be juggled.
-    #[error("{} is not a valid pattern: {source}", quote_at(pattern, *position))]
+    #[error("{} is not a valid pattern: {source}{}", quote_at(pattern, *position), at_position(source, *position))]
     Invalid {
         /// The text.
         pattern: String,
@@ -712,6 +728,9 @@ pub struct Analysis {
     pub pattern: String,
     /// Period in beats as written (sync pairs count two beats, one with `!`; `*` doubles).
     pub period: u64,
+    /// When invalid for a reason about one beat, the 1-based character position of the
+    /// throw it is about (None for a reason about the whole pattern, or when valid).
+    pub position: Option<usize>,
     /// Visits no state twice within its period.
     pub prime: bool,
     /// Why not, when invalid (the [`InvalidSiteswap`] in words).
@@ -1761,6 +1780,7 @@ impl Siteswap {
                     orbits: Vec::new(),
                     pattern: self.text.clone(),
                     period,
+                    position: e.about_a_beat().then(|| self.position_of(&e)),
                     prime: false,
                     reason: Some(e.to_string()),
                     states: Vec::new(),
@@ -1810,7 +1830,7 @@ impl Siteswap {
     }
 
     /// The 1-based character position of the beat a reason is about (1 for a reason
-    /// about the whole pattern).
+    /// about the whole pattern: see [`InvalidSiteswap::about_a_beat`]).
     pub fn position_of(&self, e: &InvalidSiteswap) -> usize {
         let at_beat = |beat: u64| {
             self.events
@@ -1977,6 +1997,7 @@ impl ValidSiteswap {
             orbits: self.orbits(),
             pattern: ss.text.clone(),
             period: ss.period,
+            position: None,
             prime: st.prime,
             reason: None,
             states: st.texts,
