@@ -285,3 +285,19 @@ fn generated_pairs_join() {
     }
     assert!(checked > 300, "{checked}");
 }
+
+/// Rows where a value written x (33) or p (25) follows another throw, and a passing
+/// pattern whose second juggler starts with the left hand: each row reads back valid.
+#[test]
+fn rows_read_back() {
+    for (from, to) in [
+        ("1", "00000000000000000000000000000000 x"),
+        ("1", "000000000000000000000000 p"),
+        ("<R3|L3>", "<3p|3p>"),
+        ("<3p|3p>", "<R3|L3>"),
+        ("[11]", "00000000000000000000000000000000{40}000000{40}"),
+    ] {
+        let t = transition(from, to, false).unwrap_or_else(|e| panic!("{from} {to}: {e}"));
+        assert!(valid(&t.in_a_row), "{from} -> {to}: {}", t.in_a_row);
+    }
+}

@@ -28,7 +28,7 @@
 //! assert_eq!(found.patterns, ["333", "423", "441", "504", "522", "531"]);
 //! ```
 
-use super::siteswap::push_count;
+use super::siteswap::{push_count, push_separated};
 use regex_lite::Regex;
 use serde::Serialize;
 use std::ops::ControlFlow;
@@ -528,7 +528,14 @@ impl Rhythm {
                     // a '/' after a pass, so that the next value is not read as its
                     // juggler: [3p/2]
                     _ if self.jugglers > 1 => format!("[{}]", throws.join("/")),
-                    _ => format!("[{}]", throws.concat()),
+                    _ => {
+                        let mut m = String::from("[");
+                        for t in &throws {
+                            push_separated(&mut m, t);
+                        }
+                        m.push(']');
+                        m
+                    }
                 };
                 parts.push(t);
                 throws.clear();
@@ -570,7 +577,9 @@ impl Rhythm {
             out.push_str(&per_juggler.join("|"));
             out.push('>');
         } else {
-            out.push_str(&per_juggler.concat());
+            for part in &per_juggler {
+                push_separated(out, part);
+            }
         }
     }
 }
@@ -762,6 +771,12 @@ impl Search<'_> {
     /// catches, clusters, true multiplexing, connected and juggler-permuted passing.
     fn filters_pass(&self, keys: &[Vec<u16>]) -> bool {
         let (r, spec) = (&self.r, self.spec);
+        let multiplex_filters = spec.multiplex > 1
+            && (!spec.simultaneous_catches || !spec.clusters || spec.true_multiplex);
+        let passing_filters = r.jugglers > 1 && (spec.connected || !spec.juggler_permutations);
+        if !multiplex_filters && !passing_filters {
+            return true;
+        }
         let throws = r.throws(keys);
         let p = keys.len();
         let hold = |t: &Thrown| t.steps * r.beat == 2 && t.to == t.from;
@@ -989,4 +1004,52 @@ pub fn generate(
         return Err(GenerateError::TooMany(MAX_LISTED));
     }
     Ok(Generated { count, patterns })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A value written x (33) or p (25) after another throw is set apart, in a sequence
+    /// and inside a multiplex, so that the text reads back as the throws it lists.
+    #[test]
+    fn values_written_x_or_p_are_set_apart() {
+        let r = Rhythm {
+            balls: 2,
+            slots: 1,
+            width: 35,
+            beat: 1,
+            bits: 2,
+            mask: 3,
+            capacity: 2,
+            jugglers: 1,
+            sync: false,
+        };
+        // a key lists (steps − 1) · slots + slot + 1 per throw, then 0
+        let throw = |v: u16| vec![v, 0];
+        let mut text = String::new();
+        for key in [
+            throw(3),
+            throw(33),
+            throw(35),
+            throw(25),
+            vec![0],
+            vec![33, 33, 0],
+        ] {
+            r.text(&key, &mut text);
+        }
+        assert_eq!(text, "3 xz p0[x x]");
+        // as the parser reads it: 3, 33, 35, 25, 0 and a multiplex of two 33s
+        let s = crate::pattern::siteswap::Siteswap::parse(&text).unwrap();
+        let values: Vec<Vec<u32>> = s
+            .events()
+            .iter()
+            .take(6)
+            .map(|e| e.throws.iter().map(|t| t.value).collect())
+            .collect();
+        assert_eq!(
+            values,
+            [vec![3], vec![33], vec![35], vec![25], vec![0], vec![33, 33]]
+        );
+    }
 }

@@ -782,6 +782,17 @@ pub(crate) fn push_count(out: &mut String, c: u32) {
     }
 }
 
+/// Appends `text` (throws as written), with a space first where its leading `x` (the
+/// value 33) or `p` (25) would otherwise read as the crossing or pass of the throw
+/// before it: after anything but the start, `[ ( < | , / R L` or a space.
+pub(crate) fn push_separated(out: &mut String, text: &str) {
+    if text.starts_with(['x', 'p']) && out.chars().last().is_some_and(|c| !"[(<|,/ RL".contains(c))
+    {
+        out.push(' ');
+    }
+    out.push_str(text);
+}
+
 // ---------------------------------------------------------------------------------
 // Reading: text → a tree (subpatterns, sequences, passing groups), then the tree
 // written out into events.
@@ -1652,6 +1663,12 @@ impl Siteswap {
         (((beat % self.cycle) * self.jugglers as u64 + juggler as u64) * 2 + hand as u64) as usize
     }
 
+    /// Whether the hands do not matter: vanilla asynchronous (no pairs, no hand
+    /// specifier after the first beat) and no `x`.
+    pub fn is_hands_free(&self) -> bool {
+        self.hands_free
+    }
+
     /// Whether the pattern can be juggled: the valid pattern, or the first reason why
     /// not (odd synchronous throws, then the average, then the landings beat by beat).
     pub fn validate(&self) -> Result<ValidSiteswap, InvalidSiteswap> {
@@ -1947,24 +1964,6 @@ impl ValidSiteswap {
     /// right at even offsets; see the module's notes for mixed and passing patterns).
     pub fn states(&self) -> Vec<String> {
         self.state_summary().texts
-    }
-
-    /// The state the pattern starts in, before its first throw: the balls landing at
-    /// offsets 0, 1, … up to the largest throw, over every hand and juggler (the
-    /// pattern's earlier periods thrown them).
-    pub fn start_counts(&self) -> Vec<u32> {
-        let cycle = self.siteswap.cycle;
-        let mut counts = vec![0u32; self.max_throw() as usize];
-        for p in self.placed.iter().filter(|p| p.value > 0) {
-            // the copies m cycles back are thrown before beat 0; those landing at or
-            // after it are in the state
-            for m in 1..=p.land_beat / cycle {
-                if let Some(c) = counts.get_mut((p.land_beat - m * cycle) as usize) {
-                    *c += 1;
-                }
-            }
-        }
-        counts
     }
 
     /// The ground state for this number of balls (the balls land as early as possible).

@@ -1,5 +1,6 @@
 //! Transitions between two patterns: the shortest throw sequences from the state one
-//! pattern starts in (as written) to the state the other starts in, and back.
+//! pattern leaves after a period as written (the state it starts in, but for the hands
+//! of an odd period) to the state the other starts in, and back.
 //!
 //! One period of FROM, the way in, one period of TO and the way back, written one
 //! after the other, form a valid siteswap. A state is the number of balls landing on
@@ -30,7 +31,7 @@
 //! // 3, 4, 51, 2 in a row: 34512 is a valid 3-ball pattern
 //! ```
 
-use super::siteswap::{push_count, PatternError, ValidSiteswap};
+use super::siteswap::{push_count, push_separated, PatternError, ValidSiteswap};
 use serde::Serialize;
 use thiserror::Error;
 
@@ -65,6 +66,12 @@ pub enum TransitionError {
         /// Jugglers of TO.
         to: u32,
     },
+    /// A search that tried more ways than the limit without finding the shortest.
+    #[error("the transition search tried {steps} partial ways without ending (patterns this different, with this many balls and hands, are beyond it)")]
+    TooLong {
+        /// The limit it reached.
+        steps: u64,
+    },
     /// A search larger than the limit.
     #[error("the transition search would hold {cells} landing slots (beats × hands); at most {max} are searched (lower the largest throw or the jugglers)")]
     TooLarge {
@@ -77,6 +84,10 @@ pub enum TransitionError {
 
 /// Most landing slots (beats × hands) in a search.
 pub const MAX_CELLS: usize = 4096;
+
+/// Most beats a search tries (each a partial way), over all its lengths: about ten
+/// seconds at most.
+pub const MAX_STEPS: u64 = 50_000_000;
 
 /// The transitions between two patterns (the `cascade transition --json` document).
 /// Fields are in alphabetical order, the order of the JSON keys.
@@ -110,10 +121,13 @@ pub struct Transition {
     pub to_state: String,
 }
 
-/// Whether the hands do not matter: vanilla asynchronous, no `x`.
+/// Whether the hands do not matter: vanilla asynchronous with no `x`, and in passing
+/// every juggler's right hand on the even beats (a pass then lands in the hand that
+/// catches on its beat).
 fn hands_free(v: &ValidSiteswap) -> bool {
     let ss = v.siteswap();
-    ss.is_vanilla() && !ss.events().iter().any(|e| e.throws.iter().any(|t| t.cross))
+    ss.is_hands_free()
+        && (v.jugglers() == 1 || ss.events().iter().all(|e| e.hand as u64 == e.beat % 2))
 }
 
 /// The shortest transitions from FROM into TO and back (every shortest one with `all`).
@@ -173,21 +187,23 @@ pub fn transition(from: &str, to: &str, all: bool) -> Result<Transition, Transit
         jugglers: f.jugglers() as usize,
         by_hand,
     };
-    let (into_beats, into, t1) = shortest(&from_end, &to_start, capacity, all);
-    let (back_beats, back, t2) = shortest(&to_end, &from_start, capacity, all);
+    let (into_beats, into, t1) = shortest(&from_end, &to_start, capacity, all)?;
+    let (back_beats, back, t2) = shortest(&to_end, &from_start, capacity, all)?;
     let texts = |ways: Vec<Way>, next: &ValidSiteswap| {
         ways.iter()
             .map(|w| writer.text(w, by_hand && !w.is_empty() && starts_async(next)))
             .collect::<Vec<_>>()
     };
     let (into, back) = (texts(into, &t), texts(back, &f));
-    let in_a_row = format!(
-        "{}{}{}{}",
+    let mut in_a_row = String::new();
+    for piece in [
         followable(from),
-        into.first().map(String::as_str).unwrap_or(""),
+        into.first().cloned().unwrap_or_default(),
         followable(to),
-        back.first().map(String::as_str).unwrap_or("")
-    );
+        back.first().cloned().unwrap_or_default(),
+    ] {
+        push_separated(&mut in_a_row, &piece);
+    }
     Ok(Transition {
         balls: f.balls(),
         back,
@@ -289,6 +305,8 @@ struct Search<'a> {
     beats: Way,
     found: Vec<Way>,
     truncated: bool,
+    /// Beats tried so far, over every length (bounded by [`MAX_STEPS`]).
+    steps: u64,
 }
 
 impl Search<'_> {
@@ -303,6 +321,10 @@ impl Search<'_> {
     }
 
     fn beat(&mut self, s: &[u32], i: usize) -> bool {
+        self.steps += 1;
+        if self.steps > MAX_STEPS {
+            return true;
+        }
         if i == self.k {
             let mut st = HandState {
                 slots: self.slots,
@@ -384,7 +406,13 @@ impl Search<'_> {
 }
 
 /// The shortest ways from `a` to `b`: their length and their throws.
-fn shortest(a: &HandState, b: &HandState, capacity: u32, all: bool) -> (u64, Vec<Way>, bool) {
+fn shortest(
+    a: &HandState,
+    b: &HandState,
+    capacity: u32,
+    all: bool,
+) -> Result<(u64, Vec<Way>, bool), TransitionError> {
+    let mut steps = 0;
     // k = the width of a always works: every ball of a has landed and can be thrown
     // where b wants it
     for k in 0..=a.width().max(1) {
@@ -398,13 +426,18 @@ fn shortest(a: &HandState, b: &HandState, capacity: u32, all: bool) -> (u64, Vec
             beats: Vec::new(),
             found: Vec::new(),
             truncated: false,
+            steps,
         };
         s.beat(&a.counts, 0);
-        if !s.found.is_empty() {
-            return (k as u64, s.found, s.truncated);
+        if s.steps > MAX_STEPS {
+            return Err(TransitionError::TooLong { steps: MAX_STEPS });
         }
+        if !s.found.is_empty() {
+            return Ok((k as u64, s.found, s.truncated));
+        }
+        steps = s.steps;
     }
-    (0, Vec::new(), false)
+    Ok((0, Vec::new(), false))
 }
 
 /// Writes ways and states as siteswap text.
@@ -415,22 +448,14 @@ struct Writer {
 
 impl Writer {
     /// One throw from `from` ("4", "3x", "4p", "3p2"), a space before a value written
-    /// x or p where it would read as the modifier of the throw before.
+    /// x or p where it would read as the modifier of the throw before (`push_separated`).
     fn throw(&self, out: &mut String, from: usize, h: Hop) {
         let per = if self.by_hand { 2 } else { 1 };
         let (fj, fh) = (from / per, from % per);
         let (tj, th) = (h.to / per, h.to % per);
         let mut v = String::new();
         push_count(&mut v, h.value);
-        if out
-            .chars()
-            .last()
-            .is_some_and(|c| c.is_ascii_alphanumeric() && !matches!(c, 'R' | 'L'))
-            && (v.starts_with('x') || v.starts_with('p'))
-        {
-            out.push(' ');
-        }
-        out.push_str(&v);
+        push_separated(out, &v);
         if self.by_hand && (fh != th) != (h.value % 2 == 1) {
             out.push('x');
         }
@@ -510,32 +535,28 @@ impl Writer {
             out.push_str(&items.join("|"));
             out.push('>');
         } else {
-            let item = &items[0];
-            if !out.is_empty() && (item.starts_with('x') || item.starts_with('p')) {
-                out.push(' ');
-            }
-            out.push_str(item);
+            push_separated(out, &items[0]);
         }
     }
 
-    /// A state's text: the counts per beat ("1101"); per juggler in passing
-    /// ("<11|11>"); hand by hand, per beat "(left,right)" ("(1,1)(0,0)(0,1)").
+    /// A state's text as the siteswap analysis writes states: the counts per beat
+    /// ("1101"); hand by hand `(left,right)`, each the counts per beat ("(100,101)" for
+    /// `(4,2x)*`); per juggler in `<…|…>` in passing.
     fn state(&self, s: &HandState) -> String {
         let width = s.width().max(1);
         let per_juggler = |j: usize| -> String {
-            let mut t = String::new();
-            for o in 0..width {
-                if self.by_hand {
-                    t.push('(');
-                    push_count(&mut t, s.get(o, 2 * j + 1));
-                    t.push(',');
-                    push_count(&mut t, s.get(o, 2 * j));
-                    t.push(')');
-                } else {
-                    push_count(&mut t, s.get(o, j));
+            let counts = |slot: usize| {
+                let mut t = String::new();
+                for o in 0..width {
+                    push_count(&mut t, s.get(o, slot));
                 }
+                t
+            };
+            if self.by_hand {
+                format!("({},{})", counts(2 * j + 1), counts(2 * j))
+            } else {
+                counts(j)
             }
-            t
         };
         if self.jugglers > 1 {
             let all: Vec<String> = (0..self.jugglers).map(per_juggler).collect();
