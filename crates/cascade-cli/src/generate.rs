@@ -98,8 +98,9 @@ pub struct GenerateArgs {
 
     /// With --jugglers: list every relabelling of the jugglers. By default, as in
     /// Juggling Lab, a pattern is kept when each juggler's throws outrank the next
-    /// juggler's by Juggling Lab's score (greater throws first, then crossings, then
-    /// passes), so <4p 3|3 4p>-type relabellings are listed once (ties keep both).
+    /// juggler's by Juggling Lab's score (greater throws first, then throws to another
+    /// hand, then passes), so <3p|3p><3|4p><3|3> and <3p|3p><4p|3><3|3> are listed once
+    /// (ties keep both).
     #[arg(long)]
     pub juggler_permutations: bool,
 
@@ -236,9 +237,9 @@ pub fn run_generate(a: GenerateArgs) -> Result<(), UserError> {
     }
 }
 
-/// The shortest throw sequences from the state FROM starts in (as written) to the one
-/// TO starts in, and back: one period of FROM, the way in, one period of TO and the way
-/// back, written in a row, form a valid siteswap. An empty way means none is needed.
+/// The shortest throw sequences from the state FROM leaves after one period as written
+/// to the one TO starts in, and back: one period of FROM, the way in, one period of TO
+/// and the way back, written in a row, form a valid siteswap (printed as 'in a row'). An empty way means none is needed.
 /// --all lists every shortest way (at most 10000 each), else the lowest. Both patterns
 /// must have the same balls and jugglers; a transition only multiplexes where a pattern
 /// does.

@@ -929,6 +929,23 @@ fn bounce_styles_follow_juggling_lab() {
             "{style:?} rising"
         );
     }
+    // at 1.05 s two launches are lifts (1.5226 and 2.2072 m/s, both up and caught
+    // rising, by the same scan of the closed form): the greater is taken, the one that
+    // goes on to be the lift of longer flights, and the other is not listed twice
+    let b = aim(&space, [0.0; 3], [0.0; 3], 1.05, -1.0, e, None).unwrap();
+    assert!((b.launch_velocity_m_s[1] - 2.2072).abs() < 1e-3, "{b:?}");
+    let err = aim(
+        &space,
+        [0.0; 3],
+        [0.0; 3],
+        1.05,
+        -1.0,
+        e,
+        Some(Style::HyperForce),
+    )
+    .unwrap_err()
+    .to_string();
+    assert_eq!(err.matches("a lift bounce").count(), 1, "{err}");
     let err = at(Some(Style::HyperForce)).unwrap_err().to_string();
     assert!(
         err.contains("no hyperforce bounce has that flight time") && err.contains("(BHL)"),

@@ -224,6 +224,15 @@ pub fn aim<M: FlightModel>(
             "no launch of that flight time bounces to the catch height (the flight is too short to reach the floor and rise again)".into(),
         ));
     }
+    // one launch per style: of two with the same style, the greatest vertical velocity
+    // of a lift or hyperlift, the least of a force or hyperforce (the roots ascend)
+    let pick = |w: Style| -> Option<f64> {
+        let mut of = roots.iter().filter(|r| r.1 == w).map(|r| r.0);
+        match w {
+            Style::Lift | Style::HyperLift => of.next_back(),
+            Style::Force | Style::HyperForce => of.next(),
+        }
+    };
     let order = match want {
         Some(w) => vec![w],
         None => vec![
@@ -233,32 +242,68 @@ pub fn aim<M: FlightModel>(
             Style::HyperForce,
         ],
     };
-    let Some(&(vy, style)) = order.iter().find_map(|&w| roots.iter().find(|r| r.1 == w)) else {
-        let exist: Vec<String> = roots
-            .iter()
-            .map(|(vy, s)| {
-                format!(
-                    "a {} bounce ({}), thrown {} at {:.3} m/s vertically",
-                    s.name(),
-                    letters(*s),
-                    if *vy >= 0.0 { "up" } else { "down" },
-                    vy.abs()
-                )
-            })
-            .collect();
-        let asked = want.map_or("bounce", Style::name);
-        return Err(unreachable(format!(
-            "no {asked} bounce has that flight time; the launches that bounce to the catch: {} (write that, or change the beat or the floor)",
-            exist.join("; ")
-        )));
-    };
+    // a plain B goes on to the next style where one fails under drag
+    let mut failed = None;
+    for w in order {
+        if let Some(vy) = pick(w) {
+            match newton(space, from, to, t, floor_y_m, restitution, vy, w) {
+                Ok(b) => return Ok(b),
+                Err(why) => {
+                    failed.get_or_insert(why);
+                }
+            }
+        }
+    }
+    if let Some(why) = failed {
+        return Err(unreachable(why));
+    }
+    let exist: Vec<String> = [
+        Style::Lift,
+        Style::HyperLift,
+        Style::Force,
+        Style::HyperForce,
+    ]
+    .into_iter()
+    .filter_map(|w| {
+        pick(w).map(|vy| {
+            format!(
+                "a {} bounce ({}), thrown {} at {:.3} m/s vertically",
+                w.name(),
+                letters(w),
+                if vy >= 0.0 { "up" } else { "down" },
+                vy.abs()
+            )
+        })
+    })
+    .collect();
+    let asked = want.map_or("bounce", Style::name);
+    Err(unreachable(format!(
+        "no {asked} bounce has that flight time; the launches that bounce to the catch: {} (write that, or change the beat or the floor)",
+        exist.join("; ")
+    )))
+}
+
+/// Newton's method on the whole bounced flight from the drag-free launch `vy` of style
+/// `style`; the launch, or why not.
+#[allow(clippy::too_many_arguments)]
+fn newton<M: FlightModel>(
+    space: &Space<M>,
+    from: Vec3,
+    to: Vec3,
+    t: f64,
+    floor_y_m: f64,
+    restitution: f64,
+    vy: f64,
+    style: Style,
+) -> Result<Bounced, String> {
+    let fail = |e: FlightError| e.to_string();
     let mut v = [(to[0] - from[0]) / t, vy, (to[2] - from[2]) / t];
     let scale = (to[0] - from[0])
         .hypot(to[2] - from[2])
         .max(from[1] - floor_y_m)
         .max(to[1] - floor_y_m);
-    let miss = |v: Vec3| -> Result<Vec3, FlightError> {
-        let (at, ..) = fly(space, from, v, t, floor_y_m, restitution)?;
+    let miss = |v: Vec3| -> Result<Vec3, String> {
+        let (at, ..) = fly(space, from, v, t, floor_y_m, restitution).map_err(fail)?;
         Ok([at[0] - to[0], at[1] - to[1], at[2] - to[2]])
     };
     let norm = |r: Vec3| r[0].hypot(r[1]).hypot(r[2]);
@@ -289,25 +334,31 @@ pub fn aim<M: FlightModel>(
         }
         (v, r) = (next, rn);
     }
-    let (at, t1, floor, v2) = fly(space, from, v, t, floor_y_m, restitution)?;
+    let (at, t1, floor, v2) = fly(space, from, v, t, floor_y_m, restitution).map_err(fail)?;
     let m = norm([at[0] - to[0], at[1] - to[1], at[2] - to[2]]);
     if m.is_nan() || m > 1e-9 * scale.max(1e-3) || t1 >= t {
-        return Err(unreachable(format!(
-            "the best launch found misses the catch by {m:.3e} m"
-        )));
+        return Err(format!(
+            "the best {} launch found misses the catch by {m:.3e} m",
+            style.name()
+        ));
     }
     // the launch keeps its style under drag: thrown up or down, caught rising or not
-    let rising = space
-        .state(&Launch3::from_velocity(v2)?, t - t1)?
-        .velocity_m_s[1]
-        > 0.0;
-    let found = Style::of(v[1] >= 0.0, rising);
-    if found != style {
-        return Err(unreachable(format!(
+    // (a velocity within 1e-9 of g·T of zero counts as either)
+    let vc = space
+        .state(&Launch3::from_velocity(v2).map_err(fail)?, t - t1)
+        .map_err(fail)?
+        .velocity_m_s[1];
+    let tol = 1e-9 * space.model().gravity_m_s2() * t;
+    let up_ok =
+        v[1].abs() <= tol || (v[1] > 0.0) == matches!(style, Style::Lift | Style::HyperLift);
+    let rising_ok =
+        vc.abs() <= tol || (vc > 0.0) == matches!(style, Style::Lift | Style::HyperForce);
+    if !(up_ok && rising_ok) {
+        return Err(format!(
             "with this model the {} bounce's launch turns into a {} bounce",
             style.name(),
-            found.name()
-        )));
+            Style::of(v[1] >= 0.0, vc > 0.0).name()
+        ));
     }
     Ok(Bounced {
         floor_point_m: floor,

@@ -11,8 +11,7 @@ rewrites the balls and jugglers columns in place (comment lines are kept)."""
 import sys
 from fractions import Fraction
 
-import sys, json
-from fractions import Fraction
+
 def val(c):
     if c.isdigit(): return int(c)
     if c.islower(): return int(c,36)
