@@ -53,6 +53,14 @@ pub enum Style {
 }
 
 impl Style {
+    /// A plain `B`'s styles, in Juggling Lab's order of fallbacks.
+    const FALLBACKS: [Style; 4] = [
+        Style::Lift,
+        Style::HyperLift,
+        Style::Force,
+        Style::HyperForce,
+    ];
+
     /// The style of a launch thrown up or not, caught rising or not.
     fn of(up: bool, rising: bool) -> Style {
         match (up, rising) {
@@ -235,18 +243,21 @@ pub fn aim<M: FlightModel>(
     };
     let order = match want {
         Some(w) => vec![w],
-        None => vec![
-            Style::Lift,
-            Style::HyperLift,
-            Style::Force,
-            Style::HyperForce,
-        ],
+        None => Style::FALLBACKS.to_vec(),
+    };
+    let problem = Problem {
+        space,
+        from,
+        to,
+        t,
+        floor_y_m,
+        restitution,
     };
     // a plain B goes on to the next style where one fails under drag
     let mut failed = None;
     for w in order {
         if let Some(vy) = pick(w) {
-            match newton(space, from, to, t, floor_y_m, restitution, vy, w) {
+            match problem.newton(vy, w) {
                 Ok(b) => return Ok(b),
                 Err(why) => {
                     failed.get_or_insert(why);
@@ -257,25 +268,20 @@ pub fn aim<M: FlightModel>(
     if let Some(why) = failed {
         return Err(unreachable(why));
     }
-    let exist: Vec<String> = [
-        Style::Lift,
-        Style::HyperLift,
-        Style::Force,
-        Style::HyperForce,
-    ]
-    .into_iter()
-    .filter_map(|w| {
-        pick(w).map(|vy| {
-            format!(
-                "a {} bounce ({}), thrown {} at {:.3} m/s vertically",
-                w.name(),
-                letters(w),
-                if vy >= 0.0 { "up" } else { "down" },
-                vy.abs()
-            )
+    let exist: Vec<String> = Style::FALLBACKS
+        .into_iter()
+        .filter_map(|w| {
+            pick(w).map(|vy| {
+                format!(
+                    "a {} bounce ({}), thrown {} at {:.3} m/s vertically",
+                    w.name(),
+                    letters(w),
+                    if vy >= 0.0 { "up" } else { "down" },
+                    vy.abs()
+                )
+            })
         })
-    })
-    .collect();
+        .collect();
     let asked = want.map_or("bounce", Style::name);
     Err(unreachable(format!(
         "no {asked} bounce has that flight time; the launches that bounce to the catch: {} (write that, or change the beat or the floor)",
@@ -283,89 +289,99 @@ pub fn aim<M: FlightModel>(
     )))
 }
 
-/// Newton's method on the whole bounced flight from the drag-free launch `vy` of style
-/// `style`; the launch, or why not.
-#[allow(clippy::too_many_arguments)]
-fn newton<M: FlightModel>(
-    space: &Space<M>,
+/// A bounced throw to aim: from `from` to `to` in `t` over the floor at `floor_y_m`.
+struct Problem<'a, M: FlightModel> {
+    space: &'a Space<M>,
     from: Vec3,
     to: Vec3,
     t: f64,
     floor_y_m: f64,
     restitution: f64,
-    vy: f64,
-    style: Style,
-) -> Result<Bounced, String> {
-    let fail = |e: FlightError| e.to_string();
-    let mut v = [(to[0] - from[0]) / t, vy, (to[2] - from[2]) / t];
-    let scale = (to[0] - from[0])
-        .hypot(to[2] - from[2])
-        .max(from[1] - floor_y_m)
-        .max(to[1] - floor_y_m);
-    let miss = |v: Vec3| -> Result<Vec3, String> {
-        let (at, ..) = fly(space, from, v, t, floor_y_m, restitution).map_err(fail)?;
-        Ok([at[0] - to[0], at[1] - to[1], at[2] - to[2]])
-    };
-    let norm = |r: Vec3| r[0].hypot(r[1]).hypot(r[2]);
-    let mut r = miss(v)?;
-    for _ in 0..50 {
-        if norm(r) <= 1e-12 * scale {
-            break;
-        }
-        // the Jacobian by central differences
-        let mut jac = nalgebra::Matrix3::<f64>::zeros();
-        for k in 0..3 {
-            let h = 1e-6 * v[k].abs().max(1.0);
-            let (mut a, mut b) = (v, v);
-            a[k] += h;
-            b[k] -= h;
-            let (ra, rb) = (miss(a)?, miss(b)?);
-            for i in 0..3 {
-                jac[(i, k)] = (ra[i] - rb[i]) / (2.0 * h);
-            }
-        }
-        let Some(dv) = jac.lu().solve(&nalgebra::Vector3::new(r[0], r[1], r[2])) else {
-            break;
+}
+
+impl<M: FlightModel> Problem<'_, M> {
+    /// Newton's method on the whole bounced flight from the drag-free launch `vy` of
+    /// style `style`; the launch, or why not.
+    fn newton(&self, vy: f64, style: Style) -> Result<Bounced, String> {
+        let Problem {
+            space,
+            from,
+            to,
+            t,
+            floor_y_m,
+            restitution,
+        } = *self;
+        let fail = |e: FlightError| e.to_string();
+        let mut v = [(to[0] - from[0]) / t, vy, (to[2] - from[2]) / t];
+        let scale = (to[0] - from[0])
+            .hypot(to[2] - from[2])
+            .max(from[1] - floor_y_m)
+            .max(to[1] - floor_y_m);
+        let miss = |v: Vec3| -> Result<Vec3, String> {
+            let (at, ..) = fly(space, from, v, t, floor_y_m, restitution).map_err(fail)?;
+            Ok([at[0] - to[0], at[1] - to[1], at[2] - to[2]])
         };
-        let next = [v[0] - dv[0], v[1] - dv[1], v[2] - dv[2]];
-        let rn = miss(next)?;
-        if norm(rn) >= norm(r) {
-            break;
+        let norm = |r: Vec3| r[0].hypot(r[1]).hypot(r[2]);
+        let mut r = miss(v)?;
+        for _ in 0..50 {
+            if norm(r) <= 1e-12 * scale {
+                break;
+            }
+            // the Jacobian by central differences
+            let mut jac = nalgebra::Matrix3::<f64>::zeros();
+            for k in 0..3 {
+                let h = 1e-6 * v[k].abs().max(1.0);
+                let (mut a, mut b) = (v, v);
+                a[k] += h;
+                b[k] -= h;
+                let (ra, rb) = (miss(a)?, miss(b)?);
+                for i in 0..3 {
+                    jac[(i, k)] = (ra[i] - rb[i]) / (2.0 * h);
+                }
+            }
+            let Some(dv) = jac.lu().solve(&nalgebra::Vector3::new(r[0], r[1], r[2])) else {
+                break;
+            };
+            let next = [v[0] - dv[0], v[1] - dv[1], v[2] - dv[2]];
+            let rn = miss(next)?;
+            if norm(rn) >= norm(r) {
+                break;
+            }
+            (v, r) = (next, rn);
         }
-        (v, r) = (next, rn);
+        let (at, t1, floor, v2) = fly(space, from, v, t, floor_y_m, restitution).map_err(fail)?;
+        let m = norm([at[0] - to[0], at[1] - to[1], at[2] - to[2]]);
+        if m.is_nan() || m > 1e-9 * scale.max(1e-3) || t1 >= t {
+            return Err(format!(
+                "the best {} launch found misses the catch by {m:.3e} m",
+                style.name()
+            ));
+        }
+        // the launch keeps its style under drag: thrown up or down, caught rising or not
+        // (a velocity within 1e-9 of g·T of zero counts as either)
+        let vc = space
+            .state(&Launch3::from_velocity(v2).map_err(fail)?, t - t1)
+            .map_err(fail)?
+            .velocity_m_s[1];
+        let tol = 1e-9 * space.model().gravity_m_s2() * t;
+        let up_ok =
+            v[1].abs() <= tol || (v[1] > 0.0) == matches!(style, Style::Lift | Style::HyperLift);
+        let rising_ok =
+            vc.abs() <= tol || (vc > 0.0) == matches!(style, Style::Lift | Style::HyperForce);
+        if !(up_ok && rising_ok) {
+            return Err(format!(
+                "with this model the {} bounce's launch turns into a {} bounce",
+                style.name(),
+                Style::of(v[1] >= 0.0, vc > 0.0).name()
+            ));
+        }
+        Ok(Bounced {
+            floor_point_m: floor,
+            floor_time_s: t1,
+            launch_velocity_m_s: v,
+            miss_m: m,
+            rebound_velocity_m_s: v2,
+            style,
+        })
     }
-    let (at, t1, floor, v2) = fly(space, from, v, t, floor_y_m, restitution).map_err(fail)?;
-    let m = norm([at[0] - to[0], at[1] - to[1], at[2] - to[2]]);
-    if m.is_nan() || m > 1e-9 * scale.max(1e-3) || t1 >= t {
-        return Err(format!(
-            "the best {} launch found misses the catch by {m:.3e} m",
-            style.name()
-        ));
-    }
-    // the launch keeps its style under drag: thrown up or down, caught rising or not
-    // (a velocity within 1e-9 of g·T of zero counts as either)
-    let vc = space
-        .state(&Launch3::from_velocity(v2).map_err(fail)?, t - t1)
-        .map_err(fail)?
-        .velocity_m_s[1];
-    let tol = 1e-9 * space.model().gravity_m_s2() * t;
-    let up_ok =
-        v[1].abs() <= tol || (v[1] > 0.0) == matches!(style, Style::Lift | Style::HyperLift);
-    let rising_ok =
-        vc.abs() <= tol || (vc > 0.0) == matches!(style, Style::Lift | Style::HyperForce);
-    if !(up_ok && rising_ok) {
-        return Err(format!(
-            "with this model the {} bounce's launch turns into a {} bounce",
-            style.name(),
-            Style::of(v[1] >= 0.0, vc > 0.0).name()
-        ));
-    }
-    Ok(Bounced {
-        floor_point_m: floor,
-        floor_time_s: t1,
-        launch_velocity_m_s: v,
-        miss_m: m,
-        rebound_velocity_m_s: v2,
-        style,
-    })
 }
